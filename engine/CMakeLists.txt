@@ -1,0 +1,13 @@
+# The engine: flat model, kinematics, collision, trees, neighbours, QRRT, paths.
+add_library(qs_engine STATIC
+  space.cpp
+)
+target_include_directories(qs_engine PUBLIC ${PROJECT_SOURCE_DIR} ${TL_EXPECTED_INCLUDE})
+target_link_libraries(qs_engine PUBLIC Threads::Threads)
+set_target_properties(qs_engine PROPERTIES LINKER_LANGUAGE CXX)
+
+# The FCL reference checker lives in its own library so that only its users pay for FCL and Eigen.
+add_library(qs_fcl STATIC
+)
+target_link_libraries(qs_fcl PUBLIC qs_engine fcl)
+set_target_properties(qs_fcl PROPERTIES LINKER_LANGUAGE CXX)

@@ -1,0 +1,52 @@
+#pragma once
+// The native batched collision checker: forward kinematics fused with robot-vs-obstacle and
+// self-collision tests, over configurations stored back to back (a level's stride each).
+// The FCL reference (engine/fcl_checker.hpp) offers the same interface, so the planner is a
+// template over the checker type, not a virtual call per query.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+
+#include "engine/model.hpp"
+
+namespace qs {
+
+// What a configuration hits. Obstacles are numbered boxes first, then spheres, then capsules.
+struct Contact {
+    bool self = false;
+    std::uint32_t body = 0;   // a body of the level (index into Model::bodies)
+    std::uint32_t other = 0;  // obstacle number, or the other body when `self`
+};
+
+// "body l3 hits box upper" / "body l2 hits body l5 (self-collision)".
+[[nodiscard]] std::string describe(const Model& model, const Contact& contact);
+
+class NativeChecker {
+public:
+    explicit NativeChecker(const Model& model);
+    ~NativeChecker();
+    NativeChecker(NativeChecker&&) noexcept;
+    NativeChecker& operator=(NativeChecker&&) noexcept;
+
+    // Index of the first configuration in `configs` (level stride each) that is in collision,
+    // or -1 when all are free. Stops at the first hit.
+    [[nodiscard]] std::int64_t first_collision(std::size_t level, std::span<const double> configs);
+    [[nodiscard]] bool is_free(std::size_t level, const double* q) {
+        return first_collision(level, {q, model_->levels[level].stride}) < 0;
+    }
+    // The first contact found, for diagnostics (slow path, not for planning).
+    [[nodiscard]] std::optional<Contact> find_contact(std::size_t level, const double* q);
+
+    // Configurations checked so far.
+    [[nodiscard]] std::uint64_t checks() const { return checks_; }
+
+private:
+    struct Impl;
+    const Model* model_;
+    std::unique_ptr<Impl> impl_;
+    std::uint64_t checks_ = 0;
+};
+
+}  // namespace qs

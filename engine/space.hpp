@@ -1,0 +1,39 @@
+#pragma once
+// The metric of a level's configuration space, as OMPL defines it for the same spaces so that
+// ranges, resolutions and distances mean the same in qsplan and in the OMPL comparison:
+// a level is a product of blocks, its distance the weighted sum of the blocks' distances.
+//   linear block (R^n, with wrapped angle coordinates): Euclidean, angle differences wrapped
+//   quaternion block (SO(3)): acos |q . q'|, at most pi/2
+// Weights: SE(2)'s angle 0.5 (OMPL's SE2StateSpace), everything else 1.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/model.hpp"
+
+namespace qs {
+
+enum class CoordKind : std::uint8_t { Linear, Wrapped, Quat };
+
+struct Metric {
+    std::vector<CoordKind> kind;         // per storage coordinate
+    std::vector<std::uint8_t> block;     // per storage coordinate
+    std::vector<double> block_weight;    // per block
+    std::vector<std::uint8_t> block_is_quat;
+    std::vector<double> lower, upper;    // per storage coordinate (sampling bounds)
+    double extent = 0;                   // OMPL's getMaximumExtent: sum of weighted block extents
+
+    [[nodiscard]] std::size_t stride() const { return kind.size(); }
+};
+
+[[nodiscard]] Metric metric_for(const Level& level);
+
+// Angle wrapped into [-pi, pi).
+[[nodiscard]] double wrap_angle(double a);
+
+[[nodiscard]] double distance(const Metric& m, const double* a, const double* b);
+
+// out = a + t (b - a) along the geodesic: lerp, shortest-way angles, slerp for quaternions.
+void interpolate(const Metric& m, const double* a, const double* b, double t, double* out);
+
+}  // namespace qs

@@ -1,0 +1,32 @@
+#include <cstdio>
+#include <string_view>
+#include <vector>
+
+#include "tools/qsplan/commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--sequence NAME]\n"
+    "                      [--checker native|fcl] [--no-simplify] [--set NAME=VALUE]\n"
+    "       qsplan check FILE.qs [--set NAME=VALUE]\n"
+    "       qsplan verify FILE.qs PATH.json\n"
+    "       qsplan render FILE.qs [--path PATH.json] -o SCENE.svg\n"
+    "       qsplan bench FILE.qs [options]   (qsplan bench --help)\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<std::string_view> args(argv + 1, argv + argc);
+    if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+        std::fputs(kUsage, args.empty() ? stderr : stdout);
+        return args.empty() ? 2 : 0;
+    }
+    const std::string_view sub = args[0];
+    const qs::cli::Args rest(args.data() + 1, args.size() - 1);
+    if (sub == "check") return qs::cli::check(rest);
+    if (sub == "verify") return qs::cli::verify(rest);
+    if (sub == "render") return qs::cli::render(rest);
+    if (sub == "bench") return qs::cli::bench(rest);
+    return qs::cli::plan(args);
+}
