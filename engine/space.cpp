@@ -27,9 +27,26 @@ void add_coord(Metric& m, CoordKind kind, double lo, double hi) {
 
 double wrap_angle(double a) {
     if (a >= -kPi && a < kPi) return a;
+    // Differences of two wrapped angles land within one turn of the range: no fmod needed.
+    if (a >= kPi && a < 3 * kPi) return a - 2 * kPi;
+    if (a < -kPi && a >= -3 * kPi) return a + 2 * kPi;
     double w = std::fmod(a + kPi, 2 * kPi);
     if (w < 0) w += 2 * kPi;
     return w - kPi;
+}
+
+std::string space_name(const Level& level) {
+    std::string base;
+    switch (level.base) {
+        case BaseMode::None: break;
+        case BaseMode::R2: base = "R^2"; break;
+        case BaseMode::SE2: base = "SE(2)"; break;
+        case BaseMode::R3: base = "R^3"; break;
+        case BaseMode::SE3: base = "SE(3)"; break;
+    }
+    if (level.joint_dofs == 0) return base.empty() ? "R^0" : base;
+    const std::string joints = "R^" + std::to_string(level.joint_dofs);
+    return base.empty() ? joints : base + " x " + joints;
 }
 
 Metric metric_for(const Level& level) {

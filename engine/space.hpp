@@ -7,6 +7,7 @@
 // Weights: SE(2)'s angle 0.5 (OMPL's SE2StateSpace), everything else 1.
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "engine/model.hpp"
@@ -27,6 +28,9 @@ struct Metric {
 };
 
 [[nodiscard]] Metric metric_for(const Level& level);
+
+// The level's space as the paper writes it: "R^8", "SE(2) x R^4", "SE(3)", "R^2".
+[[nodiscard]] std::string space_name(const Level& level);
 
 // Angle wrapped into [-pi, pi).
 [[nodiscard]] double wrap_angle(double a);

@@ -9,3 +9,73 @@ function(qs_test name)
     set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL})
   endif()
 endfunction()
+
+# Hand-built models for engine tests that must not depend on the compiler.
+add_library(qs_test_support STATIC support/toy_models.cpp)
+target_link_libraries(qs_test_support PUBLIC qs_engine)
+
+# Kinematics and collision (col): unit tests and the native-vs-FCL differential test.
+qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_engine qs_test_support LABEL unit)
+qs_test(test_collision SOURCES test_collision.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
+qs_test(test_differential SOURCES test_differential.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
+
+qs_test(test_nearest SOURCES test_nearest.cpp LIBS qs_engine LABEL unit)
+
+# The planner (plan): fibers, edge validation, paths, QRRT; the qsplan command end to end.
+qs_test(test_fiber SOURCES test_fiber.cpp LIBS qs_engine qs_test_support LABEL unit)
+qs_test(test_motion SOURCES test_motion.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
+qs_test(test_path SOURCES test_path.cpp LIBS qs_engine qs_test_support LABEL unit)
+qs_test(test_qrrt SOURCES test_qrrt.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
+qs_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
+add_dependencies(test_plan_cli qsplan)
+target_compile_definitions(test_plan_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")
+
+if(TARGET qs_ompl_bridge)
+  qs_test(test_ompl_bridge SOURCES test_ompl_bridge.cpp
+          LIBS qs_ompl_bridge qs_test_support qs_dsl nlohmann_json::nlohmann_json LABEL unit)
+  # It also runs the tool as the benchmark will, one process per planning run.
+  add_dependencies(test_ompl_bridge qsplan_ompl)
+  target_compile_definitions(test_ompl_bridge PRIVATE QS_OMPL_TOOL="$<TARGET_FILE:qsplan_ompl>")
+endif()
+
+# The .qs front end (dsl): unit tests, golden diagnostics, round trip and fuzz replay.
+qs_test(test_dsl_frontend SOURCES test_dsl_frontend.cpp LIBS qs_dsl LABEL unit)
+qs_test(test_dsl_golden SOURCES test_dsl_golden.cpp LIBS qs_dsl LABEL golden)
+qs_test(test_dsl_roundtrip SOURCES test_dsl_roundtrip.cpp ${PROJECT_SOURCE_DIR}/tools/fuzz/fuzz_frontend.cpp LIBS qs_dsl LABEL fuzz)
+add_test(NAME fuzz_frontend_replay
+         COMMAND fuzz_frontend_replay tools/fuzz/corpus tests/golden tests/qs robots
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(fuzz_frontend_replay PROPERTIES LABELS fuzz)
+qs_test(test_docs_examples SOURCES test_docs_examples.cpp LIBS qs_dsl LABEL unit)
+
+# qsplan bench (tools/bench): units, then the command end to end on tests/bench/tiny.qs.
+qs_test(test_bench_enumerate SOURCES test_bench_enumerate.cpp LIBS qs_bench qs_test_support LABEL unit)
+qs_test(test_bench_log SOURCES test_bench_log.cpp LIBS qs_bench LABEL unit)
+qs_test(test_bench_stats SOURCES test_bench_stats.cpp LIBS qs_bench LABEL unit)
+set_tests_properties(test_bench_enumerate test_bench_log test_bench_stats PROPERTIES LABELS "unit;bench")
+foreach(script kill_resume_test shard_test ompl_log_test)
+  add_test(NAME bench_${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/${script}.sh $<TARGET_FILE:qsplan>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_${script} PROPERTIES LABELS "bench" TIMEOUT 120)
+endforeach()
+if(TARGET qsplan_ompl)
+  add_test(NAME bench_vs_ompl_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/vs_ompl_test.sh
+           $<TARGET_FILE:qsplan> $<TARGET_FILE:qsplan_ompl> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bench_vs_ompl_test PROPERTIES LABELS "bench" TIMEOUT 120)
+endif()
+
+# Reliability (rel): the bad-input corpus, planner faults, interruption and output files, and
+# every bundled robot planned and its path checked by `qsplan verify`. In the sanitizer build
+# the scripts drop `ulimit -v` (ASan maps terabytes) and lighten only their heaviest inputs.
+add_test(NAME reliability_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad/run_bad.sh $<TARGET_FILE:qsplan>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME reliability_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_reliability.sh $<TARGET_FILE:qsplan>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME reliability_verify_robots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_reliability_verify.sh $<TARGET_FILE:qsplan>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reliability_bad_inputs reliability_faults reliability_verify_robots PROPERTIES
+                     LABELS "reliability" TIMEOUT 1500)
+if(QSPLAN_SANITIZE)
+  set_tests_properties(reliability_bad_inputs reliability_faults reliability_verify_robots PROPERTIES
+                       ENVIRONMENT "QS_SANITIZED=1;QS_TEST_SCALE=0.1")
+endif()

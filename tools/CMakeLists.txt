@@ -6,5 +6,55 @@ add_executable(qsplan
   qsplan/cmd_verify.cpp
   qsplan/cmd_render.cpp
   qsplan/cmd_bench.cpp
+  qsplan/path_json.cpp
+  qsplan/interrupt.cpp
 )
-target_link_libraries(qsplan PRIVATE qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
+target_link_libraries(qsplan PRIVATE qs_bench qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
+
+# `qsplan bench` (docs/bench.md): enumeration, sweeps, runs log, stats, OMPL log, plots, pool.
+add_library(qs_bench STATIC
+  bench/enumerate.cpp
+  bench/sweep.cpp
+  bench/record.cpp
+  bench/jsonl.cpp
+  bench/stats.cpp
+  bench/ompl_log.cpp
+  bench/plots.cpp
+  bench/runner.cpp
+  bench/execute.cpp
+  bench/plan.cpp
+  bench/outputs.cpp
+)
+target_link_libraries(qs_bench PUBLIC qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
+
+# Nearest-neighbour query benchmark (BENCHMARKS.md, "Nearest neighbours").
+add_executable(bench_nn bench_nn.cpp)
+target_link_libraries(bench_nn PRIVATE qs_engine)
+
+# Collision throughput, native vs FCL (BENCHMARKS.md, "Collision throughput").
+add_executable(bench_collision bench_collision.cpp)
+target_link_libraries(bench_collision PRIVATE qs_engine qs_fcl qs_dsl qs_test_support)
+
+# The OMPL comparison tool (issue 5), only where Debian's libompl-dev is installed. OMPL's own
+# omplConfig.cmake names Boost libraries a bare machine lacks, so link its library directly.
+if(QSPLAN_WITH_OMPL)
+  find_library(OMPL_LIB ompl)
+  find_path(OMPL_INCLUDE ompl/config.h PATHS /usr/include/ompl-1.5)
+  find_path(BOOST_INCLUDE boost/version.hpp)
+  find_path(OMPL_EIGEN_INCLUDE Eigen/Core PATH_SUFFIXES eigen3)  # OMPL's headers include Eigen
+  if(OMPL_LIB AND OMPL_INCLUDE AND BOOST_INCLUDE AND OMPL_EIGEN_INCLUDE)
+    add_library(qs_ompl_bridge STATIC ompl/spaces.cpp)
+    # SYSTEM: OMPL's and Boost's headers are not warning-free under the project's warnings.
+    target_include_directories(qs_ompl_bridge SYSTEM PUBLIC ${OMPL_INCLUDE} ${BOOST_INCLUDE} ${OMPL_EIGEN_INCLUDE})
+    target_link_libraries(qs_ompl_bridge PUBLIC qs_engine ${OMPL_LIB})
+    add_executable(qsplan_ompl ompl/main.cpp)
+    target_link_libraries(qsplan_ompl PRIVATE qs_ompl_bridge qs_dsl qs_fcl nlohmann_json::nlohmann_json)
+  else()
+    message(STATUS "OMPL not found: qsplan_ompl is not built")
+  endif()
+endif()
+
+# The .qs front end: fuzz target (tools/fuzz) and benchmark (BENCHMARKS.md, "Front end").
+add_subdirectory(fuzz)
+add_executable(bench_frontend bench_frontend.cpp)
+target_link_libraries(bench_frontend PRIVATE qs_dsl)

@@ -1,13 +1,580 @@
-// Placeholder until the bench subcommand lands; replaced by its implementation in this same series.
-#include <cstdio>
+// qsplan bench: runs sequential simplifications many times, logs every run as it ends, and
+// summarises (docs/bench.md). This file parses the options and wires tools/bench together.
+#include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dsl/frontend.hpp"
+#include "engine/atomic_file.hpp"
+#include "engine/collision.hpp"
+#include "tools/bench/enumerate.hpp"
+#include "tools/bench/execute.hpp"
+#include "tools/bench/jsonl.hpp"
+#include "tools/bench/outputs.hpp"
+#include "tools/bench/plan.hpp"
+#include "tools/bench/runner.hpp"
+#include "tools/bench/sweep.hpp"
 #include "tools/qsplan/commands.hpp"
+#include "tools/qsplan/interrupt.hpp"
 
 namespace qs::cli {
 
-int bench(Args) {
-    std::fputs("qsplan: 'bench' is not built yet\n", stderr);
-    return 2;
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+using namespace qs::bench;
+
+constexpr const char* kUsage =
+    "usage: qsplan bench FILE.qs [options]\n"
+    "       qsplan bench --merge --out DIR SHARD_DIR|RUNS.jsonl...\n"
+    "options:\n"
+    "  --runs N              runs per sequence (default 10, as the paper)\n"
+    "  --seed N              base seed; run i of every sequence uses seed N + i (default: the file's)\n"
+    "  --time S              time limit per run in seconds (default: the file's)\n"
+    "  --iterations N        iteration limit per run (default: the file's; 0 none)\n"
+    "  --sequences SPEC      all (default: all 2^J subsets of the projections), file (the file's own),\n"
+    "                        or NAME,NAME,... of the file's sequences\n"
+    "  --sweep NAME=V1,V2,...|NAME=START:STOP:STEP   sweep a `let` constant (repeatable: product)\n"
+    "  --set NAME=VALUE      override a `let` constant for every run\n"
+    "  --checker native|fcl  the planning checker (default native; FCL always re-checks paths)\n"
+    "  --no-simplify         do not shortcut paths\n"
+    "  --jobs N              parallel runs (default: all cores)\n"
+    "  --shard I/N           run only the runs whose index % N == I-1 (1-based I)\n"
+    "  --out DIR             output directory (default out/bench-<file stem>)\n"
+    "  --resume              continue the bench logged in DIR/runs.jsonl\n"
+    "  --force               start over, discarding DIR/runs.jsonl\n"
+    "  --vs-ompl             also run OMPL (tools/ompl's qsplan_ompl) on the same seeds\n"
+    "  --ompl-planner P      qrrt (default), rrt or rrtconnect\n"
+    "  --ompl-bin PATH       qsplan_ompl (default: beside this qsplan)\n"
+    "  --no-progress         no progress bar (it is shown only when stderr is a terminal)\n";
+
+struct Options {
+    std::string file;
+    std::optional<std::uint32_t> runs;
+    std::optional<std::uint64_t> seed;
+    std::optional<double> time;
+    std::optional<std::uint64_t> iterations;
+    std::string sequences = "all";
+    std::vector<Sweep> sweeps;
+    std::vector<Override> sets;
+    bool fcl = false;
+    bool no_simplify = false;
+    unsigned jobs = 0;
+    Shard shard;
+    std::string out;
+    bool resume = false, force = false, progress = true;
+    bool vs_ompl = false;
+    std::string ompl_planner = "qrrt";
+    std::string ompl_bin;
+    bool merge = false;
+    std::vector<std::string> merge_inputs;
+};
+
+template <class T>
+bool parse_whole(std::string_view text, T& v) {
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    return ec == std::errc() && end == text.data() + text.size();
+}
+
+Expected<Options, std::string> parse(Args args) {
+    Options o;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string_view a = args[i];
+        const auto value = [&]() -> Expected<std::string_view, std::string> {
+            if (i + 1 >= args.size()) return fail(std::string(a) + " needs a value");
+            return args[++i];
+        };
+        const auto flag = [&](std::string_view name, bool& target) {
+            if (a != name) return false;
+            target = true;
+            return true;
+        };
+        if (flag("--resume", o.resume) || flag("--force", o.force) || flag("--no-simplify", o.no_simplify) ||
+            flag("--vs-ompl", o.vs_ompl) || flag("--merge", o.merge))
+            continue;
+        if (a == "--no-progress") {
+            o.progress = false;
+            continue;
+        }
+        if (a.size() < 2 || a.substr(0, 2) != "--") {
+            if (o.merge) {
+                o.merge_inputs.emplace_back(a);
+                continue;
+            }
+            if (!o.file.empty()) return fail("a second file: " + std::string(a));
+            o.file = a;
+            continue;
+        }
+        auto v = value();
+        if (!v) return fail(v.error());
+        const std::string_view t = *v;
+        const auto bad = [&](const char* what) { return fail(std::string(a) + ": " + what + ", not '" + std::string(t) + "'"); };
+        if (a == "--runs") {
+            std::uint32_t n = 0;
+            if (!parse_whole(t, n) || n < 1) return bad("a whole number >= 1");
+            o.runs = n;
+        } else if (a == "--seed") {
+            std::uint64_t n = 0;
+            if (!parse_whole(t, n)) return bad("a whole number");
+            o.seed = n;
+        } else if (a == "--time") {
+            double s = 0;
+            if (!parse_whole(t, s) || !(s > 0) || !(s < 1e8)) return bad("a positive number of seconds");
+            o.time = s;
+        } else if (a == "--iterations") {
+            std::uint64_t n = 0;
+            if (!parse_whole(t, n)) return bad("a whole number");
+            o.iterations = n;
+        } else if (a == "--sequences") {
+            o.sequences = std::string(t);
+        } else if (a == "--sweep") {
+            auto s = parse_sweep(t);
+            if (!s) return fail(s.error());
+            for (const Sweep& w : o.sweeps)
+                if (w.name == s->name) return fail("--sweep " + s->name + " is given twice");
+            o.sweeps.push_back(std::move(*s));
+        } else if (a == "--set") {
+            auto s = parse_override(t);
+            if (!s) return fail("--set: " + s.error());
+            o.sets.push_back(*s);
+        } else if (a == "--checker") {
+            if (t == "fcl") o.fcl = true;
+            else if (t == "native") o.fcl = false;
+            else return bad("native or fcl");
+        } else if (a == "--jobs") {
+            unsigned n = 0;
+            if (!parse_whole(t, n) || n < 1) return bad("a whole number >= 1");
+            o.jobs = n;
+        } else if (a == "--shard") {
+            auto s = parse_shard(t);
+            if (!s) return fail(s.error());
+            o.shard = *s;
+        } else if (a == "--out") {
+            o.out = std::string(t);
+        } else if (a == "--ompl-planner") {
+            if (t != "qrrt" && t != "rrt" && t != "rrtconnect") return bad("qrrt, rrt or rrtconnect");
+            o.ompl_planner = std::string(t);
+        } else if (a == "--ompl-bin") {
+            o.ompl_bin = std::string(t);
+        } else {
+            return fail("unknown option " + std::string(a));
+        }
+    }
+    if (o.merge) {
+        if (o.out.empty()) return fail(std::string("--merge needs --out DIR"));
+        if (o.merge_inputs.empty()) return fail(std::string("--merge needs the shards' directories or runs.jsonl files"));
+        return o;
+    }
+    if (o.file.empty()) return fail(std::string("no .qs file given"));
+    if (o.resume && o.force) return fail(std::string("--resume and --force contradict each other"));
+    for (const Sweep& s : o.sweeps)
+        for (const Override& set : o.sets)
+            if (set.name == s.name) return fail("'" + s.name + "' is both swept and --set");
+    return o;
+}
+
+std::string hash_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+    char c;
+    while (in.get(c)) {
+        h ^= static_cast<unsigned char>(c);
+        h *= 1099511628211ull;
+    }
+    char buf[20];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+// What makes two benches the same bench (resume, merge): everything but --jobs, --out,
+// --shard and the progress bar. The file is named by its content, so that shards run from
+// different checkouts still merge.
+json identity(const Options& o, std::uint64_t runs_total, std::uint64_t base_seed) {
+    json sweeps = json::array();
+    for (const Sweep& s : o.sweeps) sweeps.push_back({{"name", s.name}, {"values", s.values}});
+    json sets = json::array();
+    for (const Override& s : o.sets) sets.push_back({{"name", s.name}, {"value", s.value}});
+    return {{"format", "qsplan-bench 1"},
+            {"file_stem", fs::path(o.file).stem().string()},
+            {"file_hash", hash_file(o.file)},
+            {"sets", sets},
+            {"sweeps", sweeps},
+            {"sequences", o.sequences},
+            {"runs", o.runs.value_or(10)},
+            {"seed", base_seed},
+            {"time", o.time ? json(*o.time) : json(nullptr)},
+            {"iterations", o.iterations ? json(*o.iterations) : json(nullptr)},
+            {"checker", o.fcl ? "fcl" : "native"},
+            {"simplify", !o.no_simplify},
+            {"vs_ompl", o.vs_ompl ? o.ompl_planner : std::string()},
+            {"runs_total", runs_total}};
+}
+
+std::string setup_text(const json& id, const std::string& file) {
+    return "qsplan bench of " + file + "\n" + id.dump() + "\n";
+}
+
+// A bench's config.json, checked far enough that reading it cannot throw.
+Expected<json, std::string> read_config(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return fail("cannot read " + path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    auto j = json::parse(ss.str(), nullptr, false);
+    const auto bad = [&] { return fail(path + " is not a bench's config.json"); };
+    if (j.is_discarded() || !j.is_object() || !j.contains("identity") || !j["identity"].is_object() ||
+        !j.contains("shard") || !j["shard"].is_string())
+        return bad();
+    const json& id = j["identity"];
+    if (!id.contains("sweeps") || !id["sweeps"].is_array()) return bad();
+    for (const auto& sw : id["sweeps"])
+        if (!sw.is_object() || !sw.contains("name") || !sw["name"].is_string()) return bad();
+    for (const char* key : {"runs_total", "seed", "runs"})
+        if (!id.contains(key) || !id[key].is_number_unsigned()) return bad();
+    if (!id.contains("file_stem") || !id["file_stem"].is_string()) return bad();
+    return j;
+}
+
+std::string differences(const json& a, const json& b) {
+    std::string out;
+    for (const auto& [k, v] : a.items())
+        if (!b.contains(k) || b[k] != v) out += (out.empty() ? "" : ", ") + k;
+    for (const auto& [k, v] : b.items())
+        if (!a.contains(k)) out += (out.empty() ? "" : ", ") + k;
+    return out;
+}
+
+std::string default_ompl_bin() {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) return "qsplan_ompl";
+    return (self.parent_path() / "qsplan_ompl").string();
+}
+
+int merge(const Options& o) {
+    std::optional<json> id;
+    std::vector<RunRecord> runs;
+    std::set<std::string> seen;
+    std::size_t duplicates = 0;
+    std::set<std::string> shards;
+    for (const std::string& in : o.merge_inputs) {
+        std::string log = in;
+        if (fs::is_directory(in)) {
+            log = in + "/runs.jsonl";
+            const std::string cfg = in + "/config.json";
+            if (fs::exists(cfg)) {
+                auto c = read_config(cfg);
+                if (!c) {
+                    std::fprintf(stderr, "qsplan bench: %s\n", c.error().c_str());
+                    return 2;
+                }
+                const json this_id = (*c)["identity"];
+                if (!id) id = this_id;
+                else if (*id != this_id) {
+                    std::fprintf(stderr, "qsplan bench: %s is a different bench (differs in: %s)\n", in.c_str(),
+                                 differences(*id, this_id).c_str());
+                    return 2;
+                }
+                if (c->contains("shard")) shards.insert((*c)["shard"].get<std::string>());
+            }
+        }
+        auto contents = read_log(log);
+        if (!contents) {
+            std::fprintf(stderr, "qsplan bench: %s\n", contents.error().c_str());
+            return 2;
+        }
+        for (const auto& w : contents->warnings) std::fprintf(stderr, "qsplan bench: warning: %s\n", w.c_str());
+        for (RunRecord& r : contents->runs) {
+            if (!seen.insert(r.key()).second) {
+                ++duplicates;
+                continue;
+            }
+            runs.push_back(std::move(r));
+        }
+    }
+    if (duplicates) std::fprintf(stderr, "qsplan bench: %zu runs appear in more than one input; each is kept once\n", duplicates);
+    std::sort(runs.begin(), runs.end(), [](const RunRecord& a, const RunRecord& b) { return a.index < b.index; });
+    std::error_code ec;
+    fs::create_directories(o.out, ec);
+    if (ec) {
+        std::fprintf(stderr, "qsplan bench: cannot create %s: %s\n", o.out.c_str(), ec.message().c_str());
+        return 2;
+    }
+    std::string text;
+    for (const RunRecord& r : runs) text += to_json(r).dump() + "\n";
+    if (auto ok = write_file_atomically(o.out + "/runs.jsonl", text); !ok) {
+        std::fprintf(stderr, "qsplan bench: %s\n", ok.error().c_str());
+        return 2;
+    }
+    OutputMeta meta;
+    std::uint64_t expected = 0;
+    if (id) {
+        expected = id->value("runs_total", std::uint64_t{0});
+        meta.stem = id->value("file_stem", std::string("bench"));
+        meta.base_seed = id->value("seed", std::uint64_t{0});
+        meta.runs_per_sequence = id->value("runs", 0u);
+        for (const auto& s : (*id)["sweeps"]) meta.sweep_names.push_back(s["name"].get<std::string>());
+        meta.setup = setup_text(*id, meta.stem);
+        const json cfg = {{"identity", *id}, {"shard", "1/1"}, {"merged_from", std::vector<std::string>(shards.begin(), shards.end())}};
+        if (auto ok = write_file_atomically(o.out + "/config.json", cfg.dump(2) + "\n"); !ok) {
+            std::fprintf(stderr, "qsplan bench: %s\n", ok.error().c_str());
+            return 2;
+        }
+    } else {
+        meta.stem = "bench";
+        std::set<std::string> names;
+        for (const RunRecord& r : runs)
+            for (const auto& [n, v] : r.sweep) names.insert(n);
+        meta.sweep_names.assign(names.begin(), names.end());
+    }
+    meta.runs_expected = expected;
+    auto written = write_outputs(o.out, runs, meta);
+    if (!written) {
+        std::fprintf(stderr, "qsplan bench: %s\n", written.error().c_str());
+        return 2;
+    }
+    std::printf("merged %zu runs%s into %s/summary.md\n", runs.size(),
+                expected ? (" of " + std::to_string(expected)).c_str() : "", o.out.c_str());
+    if (expected && runs.size() < expected)
+        std::fprintf(stderr, "qsplan bench: %llu runs are missing: a shard is not finished or not given\n",
+                     static_cast<unsigned long long>(expected - runs.size()));
+    return 0;
+}
+
+}  // namespace
+
+int bench(Args args) {
+    for (const auto a : args)
+        if (a == "--help" || a == "-h") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        }
+    auto parsed = parse(args);
+    if (!parsed) {
+        std::fprintf(stderr, "qsplan bench: %s\n%s", parsed.error().c_str(), kUsage);
+        return 2;
+    }
+    Options o = std::move(*parsed);
+    if (o.merge) return merge(o);
+
+    // Compile every sweep point up front: a bad value fails before any run starts, and a swept
+    // constant that changes the quotients (a links count) gets its own enumeration.
+    std::vector<BenchPoint> points;
+    for (Assignment& a : assignments(o.sweeps)) {
+        CompileOptions co;
+        co.overrides = o.sets;
+        co.overrides.insert(co.overrides.end(), a.values.begin(), a.values.end());
+        auto model = compile_file(o.file, co);
+        if (!model) {
+            if (!a.label.empty()) std::fprintf(stderr, "qsplan bench: with %s:\n", a.label.c_str());
+            std::fputs(render(model.error()).c_str(), stderr);
+            return 2;
+        }
+        for (const Override& v : co.overrides) {
+            const bool known = std::any_of(model->constants.begin(), model->constants.end(),
+                                           [&](const Constant& c) { return c.name == v.name; });
+            if (!known) {
+                std::fprintf(stderr, "qsplan bench: %s has no top-level `let %s`\n", o.file.c_str(), v.name.c_str());
+                return 2;
+            }
+        }
+        auto seqs = select_sequences(*model, o.sequences);
+        if (!seqs) {
+            std::fprintf(stderr, "qsplan bench: %s%s\n", a.label.empty() ? "" : (a.label + ": ").c_str(), seqs.error().c_str());
+            return 2;
+        }
+        if (seqs->empty()) {
+            std::fprintf(stderr, "qsplan bench: no sequence to run\n");
+            return 2;
+        }
+        BenchPoint p;
+        p.settings = model->problem.settings;
+        if (o.time) p.settings.time_limit = *o.time;
+        if (o.iterations) p.settings.iteration_limit = *o.iterations;
+        if (o.no_simplify) p.settings.simplify = false;
+        {
+            NativeChecker checker(*model);
+            const std::size_t full = model->levels.size() - 1;
+            const bool start_free = checker.is_free(full, model->problem.start.data());
+            const bool goal_free = checker.is_free(full, model->problem.goal.data());
+            if (!start_free || !goal_free) {
+                std::fprintf(stderr, "qsplan bench: %s%s: the %s is in collision\n", o.file.c_str(),
+                             a.label.empty() ? "" : (" with " + a.label).c_str(), start_free ? "goal" : "start");
+                return 2;
+            }
+        }
+        p.assignment = std::move(a);
+        p.model = std::move(*model);
+        p.sequences = std::move(*seqs);
+        points.push_back(std::move(p));
+    }
+    const std::uint64_t base_seed = o.seed.value_or(points.front().model.problem.settings.seed);
+    const std::uint32_t runs = o.runs.value_or(10);
+
+    ExecOptions eo;
+    eo.fcl_planning = o.fcl;
+    eo.file = o.file;
+    eo.sets = o.sets;
+    eo.ompl_planner = o.ompl_planner;
+    eo.ompl_bin = o.ompl_bin.empty() ? default_ompl_bin() : o.ompl_bin;
+    if (o.vs_ompl && access(eo.ompl_bin.c_str(), X_OK) != 0) {
+        std::fprintf(stderr, "qsplan bench: --vs-ompl needs qsplan_ompl, not found at %s (--ompl-bin PATH)\n", eo.ompl_bin.c_str());
+        return 2;
+    }
+    const std::vector<RunSpec> all = build_runs(points, runs, base_seed, o.vs_ompl ? o.ompl_planner : std::string());
+    if (o.vs_ompl) {
+        std::size_t ompl_runs = 0;
+        for (const RunSpec& s : all) ompl_runs += s.tool == Tool::Ompl;
+        if (ompl_runs == 0) {
+            std::fprintf(stderr, "qsplan bench: --vs-ompl: qsplan_ompl can run none of these sequences (it knows the file's named sequences and 'trivial')\n");
+            return 2;
+        }
+    }
+    std::vector<RunSpec> mine;
+    for (const RunSpec& s : all)
+        if (o.shard.contains(s.index)) mine.push_back(s);
+
+    const json id = identity(o, all.size(), base_seed);
+    if (o.out.empty()) o.out = "out/bench-" + fs::path(o.file).stem().string();
+    std::error_code ec;
+    fs::create_directories(o.out + "/tmp", ec);
+    if (ec) {
+        std::fprintf(stderr, "qsplan bench: cannot create %s: %s\n", o.out.c_str(), ec.message().c_str());
+        return 2;
+    }
+    eo.scratch_dir = o.out + "/tmp";
+    const std::string log_path = o.out + "/runs.jsonl";
+    const std::string cfg_path = o.out + "/config.json";
+    const json cfg = {{"identity", id}, {"shard", o.shard.text()}};
+
+    LogContents previous;
+    if (o.resume && fs::exists(cfg_path)) {
+        auto old = read_config(cfg_path);
+        if (!old) {
+            std::fprintf(stderr, "qsplan bench: %s\n", old.error().c_str());
+            return 2;
+        }
+        if ((*old)["identity"] != id || (*old)["shard"] != cfg["shard"]) {
+            const std::string diff = (*old)["shard"] != cfg["shard"] ? std::string("shard") : differences((*old)["identity"], id);
+            std::fprintf(stderr, "qsplan bench: --resume: %s holds a different bench (differs in: %s); give the same options or a new --out\n",
+                         o.out.c_str(), diff.c_str());
+            return 2;
+        }
+    }
+    if (o.resume) {
+        auto contents = read_log(log_path);
+        if (!contents) {
+            std::fprintf(stderr, "qsplan bench: %s\n", contents.error().c_str());
+            return 2;
+        }
+        previous = std::move(*contents);
+        for (const auto& w : previous.warnings) std::fprintf(stderr, "qsplan bench: warning: %s\n", w.c_str());
+    } else if (!o.force && fs::exists(log_path) && fs::file_size(log_path, ec) > 0) {
+        std::fprintf(stderr, "qsplan bench: %s already holds runs: --resume to continue that bench, --force to start over\n",
+                     log_path.c_str());
+        return 2;
+    }
+
+    // Which runs are done: the log's, matched against this bench's plan by identity and seed.
+    std::map<std::string, const RunSpec*> by_key;
+    for (const RunSpec& s : mine)
+        by_key[run_key(points[s.assignment].assignment.label, s.tool, points[s.assignment].sequences[s.sequence].name, s.run)] = &s;
+    std::set<std::uint64_t> done;
+    std::vector<RunRecord> records;
+    for (RunRecord& r : previous.runs) {
+        const auto it = by_key.find(r.key());
+        if (it == by_key.end() || it->second->index != r.index || it->second->seed != r.seed) {
+            std::fprintf(stderr, "qsplan bench: --resume: %s has a run (%s) that this bench does not plan\n", log_path.c_str(),
+                         r.key().c_str());
+            return 2;
+        }
+        if (!done.insert(r.index).second) continue;  // a duplicate line: the run counts once
+        records.push_back(std::move(r));
+    }
+    std::vector<RunSpec> todo;
+    for (const RunSpec& s : mine)
+        if (!done.count(s.index)) todo.push_back(s);
+
+    if (auto ok = write_file_atomically(cfg_path, cfg.dump(2) + "\n"); !ok) {
+        std::fprintf(stderr, "qsplan bench: %s\n", ok.error().c_str());
+        return 2;
+    }
+    auto writer = LogWriter::open(log_path, previous.valid_bytes, !o.resume);
+    if (!writer) {
+        std::fprintf(stderr, "qsplan bench: %s\n", writer.error().c_str());
+        return 2;
+    }
+
+    // SIGINT/SIGTERM: no new run starts, running plans stop within an iteration and are not
+    // logged; a second signal exits at once (every finished run is already on disk).
+    const std::atomic<bool>& stop = install_interrupt_handlers();
+
+    const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+    Executor exec(points, eo, jobs, stop);
+    std::optional<ProgressBar> bar;
+    if (o.progress && isatty(2) && !todo.empty()) bar.emplace(mine.size(), mine.size() - todo.size());
+    std::string write_error;
+    std::size_t failed_runs = 0;
+    const Finished finished = [&](RunRecord&& r) {
+        if (auto ok = writer->append(r); !ok) {
+            write_error = ok.error();
+            return false;
+        }
+        if (!r.error.empty() && failed_runs++ == 0)
+            std::fprintf(stderr, "%sqsplan bench: warning: run %llu (%s %s) could not be carried out: %s\n", bar ? "\n" : "",
+                         static_cast<unsigned long long>(r.index), r.tool.c_str(), r.sequence.c_str(), r.error.c_str());
+        records.push_back(std::move(r));
+        return true;
+    };
+    const auto progress = [&](std::size_t n) {
+        if (bar) bar->update(n);
+    };
+    const PoolResult pool = run_pool(todo, jobs, std::ref(exec), finished, stop, progress);
+    if (bar) bar->finish();
+    fs::remove(o.out + "/tmp", ec);
+
+    if (!write_error.empty()) {
+        std::fprintf(stderr, "qsplan bench: %s\n", write_error.c_str());
+        return 2;
+    }
+    if (pool.stopped && records.size() < mine.size()) {
+        std::fprintf(stderr, "qsplan bench: interrupted; %zu of %zu runs are in %s, --resume continues\n", records.size(), mine.size(),
+                     log_path.c_str());
+        return kInterruptedStatus;
+    }
+
+    if (failed_runs)
+        std::fprintf(stderr, "qsplan bench: warning: %zu runs could not be carried out (logged with an \"error\", left out of the statistics)\n",
+                     failed_runs);
+    OutputMeta meta;
+    meta.stem = fs::path(o.file).stem().string();
+    for (const Sweep& s : o.sweeps) meta.sweep_names.push_back(s.name);
+    meta.runs_expected = mine.size();
+    meta.base_seed = base_seed;
+    meta.runs_per_sequence = runs;
+    meta.setup = setup_text(id, o.file);
+    auto written = write_outputs(o.out, records, meta);
+    if (!written) {
+        std::fprintf(stderr, "qsplan bench: %s\n", written.error().c_str());
+        return 2;
+    }
+    std::printf("%zu runs (%zu new) in %s; summary: %s/summary.md\n", records.size(), pool.finished, log_path.c_str(), o.out.c_str());
+    return 0;
 }
 
 }  // namespace qs::cli

@@ -1,13 +1,262 @@
-// Placeholder until the plan subcommand lands; replaced by its implementation in this same series.
+// qsplan FILE.qs [--out PATH.json] [--seed N] [--time S] [--iterations N] [--sequence NAME]
+//                [--checker native|fcl] [--no-simplify] [--set NAME=VALUE]...
+// Compiles the file, checks start and goal, plans with QRRT, prints a summary and writes the
+// result as JSON (whole or not at all). Exit 0 solved, 1 not solved within the limits, 2 bad
+// input, 130 interrupted (SIGINT/SIGTERM; no output file then).
+#include <atomic>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "dsl/frontend.hpp"
+#include "engine/atomic_file.hpp"
+#include "engine/collision.hpp"
+#include "engine/fcl_checker.hpp"
+#include "engine/qrrt.hpp"
+#include "engine/space.hpp"
 #include "tools/qsplan/commands.hpp"
+#include "tools/qsplan/interrupt.hpp"
 
 namespace qs::cli {
 
-int plan(Args) {
-    std::fputs("qsplan: 'plan' is not built yet\n", stderr);
+namespace {
+
+int usage_error(const std::string& message) {
+    std::fprintf(stderr, "qsplan: %s\n", message.c_str());
+    std::fputs("usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N]\n"
+               "                      [--sequence NAME] [--checker native|fcl] [--no-simplify] [--set NAME=VALUE]...\n",
+               stderr);
     return 2;
+}
+
+template <class T>
+std::optional<T> parse_number(std::string_view s) {
+    T v{};
+    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || p != s.data() + s.size()) return std::nullopt;
+    return v;
+}
+
+struct PlanArgs {
+    std::string file, out, sequence, checker = "native";
+    std::optional<std::uint64_t> seed, iterations;
+    std::optional<double> time;
+    bool no_simplify = false;
+    std::vector<Override> overrides;
+};
+
+// The error, or empty.
+std::string parse_args(Args args, PlanArgs& a) {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string_view arg = args[i];
+        const auto value = [&]() -> std::optional<std::string_view> {
+            if (i + 1 >= args.size()) return std::nullopt;
+            return args[++i];
+        };
+        if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
+            arg == "--checker" || arg == "--set") {
+            const auto v = value();
+            if (!v) return std::string(arg) + " needs a value";
+            if (arg == "--out") {
+                a.out = std::string(*v);
+            } else if (arg == "--seed") {
+                a.seed = parse_number<std::uint64_t>(*v);
+                if (!a.seed) return "--seed takes a non-negative integer, not '" + std::string(*v) + "'";
+            } else if (arg == "--iterations") {
+                a.iterations = parse_number<std::uint64_t>(*v);
+                if (!a.iterations) return "--iterations takes a non-negative integer, not '" + std::string(*v) + "'";
+            } else if (arg == "--time") {
+                a.time = parse_number<double>(*v);
+                if (!a.time || !std::isfinite(*a.time) || *a.time <= 0)
+                    return "--time takes a positive number of seconds, not '" + std::string(*v) + "'";
+            } else if (arg == "--sequence") {
+                a.sequence = std::string(*v);
+            } else if (arg == "--checker") {
+                if (*v != "native" && *v != "fcl") return "--checker is native or fcl, not '" + std::string(*v) + "'";
+                a.checker = std::string(*v);
+            } else {
+                auto o = parse_override(*v);
+                if (!o) return "--set " + std::string(*v) + ": " + o.error();
+                a.overrides.push_back(*o);
+            }
+        } else if (arg == "--no-simplify") {
+            a.no_simplify = true;
+        } else if (!arg.empty() && arg[0] == '-') {
+            return "unknown option '" + std::string(arg) + "'";
+        } else if (a.file.empty()) {
+            a.file = std::string(arg);
+        } else {
+            return "more than one input file ('" + a.file + "', '" + std::string(arg) + "')";
+        }
+    }
+    if (a.file.empty()) return "no input file";
+    return {};
+}
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string sequence_text(const Model& m, const Sequence& s) {
+    std::string t;
+    for (const auto i : s.levels) t += (t.empty() ? "" : " ") + m.levels[i].name;
+    return t;
+}
+
+// The start or goal in collision, as "start is in collision: body l3 hits box upper".
+template <class Checker>
+std::optional<std::string> endpoint_error(const Model& m, Checker& checker, const char* what, const std::vector<double>& q) {
+    const std::size_t full = m.levels.size() - 1;
+    if (auto c = checker.find_contact(full, q.data())) return std::string(what) + " is in collision: " + describe(m, *c);
+    return std::nullopt;
+}
+
+std::string result_json(const Model& m, const Sequence& seq, const Settings& st, const PlanArgs& a, const PlanResult& r) {
+    using nlohmann::json;
+    json levels = json::array();
+    for (const auto& l : r.levels) levels.push_back({{"name", l.name}, {"dimension", l.dimension}, {"nodes", l.nodes}});
+    json names = json::array();
+    for (const auto i : seq.levels) names.push_back(m.levels[i].name);
+    json overrides = json::array();
+    for (const auto& o : a.overrides) overrides.push_back({{"name", o.name}, {"value", o.value}});
+    // One field per line and one configuration per line: readable, and diffs stay small.
+    const std::pair<const char*, json> fields[] = {
+        {"solved", r.solved},
+        {"stop", to_string(r.stop)},
+        {"file", a.file},
+        {"sequence", {{"name", seq.name}, {"levels", names}}},
+        {"time_s", r.time_s},
+        {"simplify_time_s", r.simplify_time_s},
+        {"iterations", r.iterations},
+        {"seed", st.seed},
+        {"checker", a.checker},
+        {"resolution", st.resolution},
+        {"overrides", overrides},
+        {"levels", levels},
+        {"collision_checks", r.collision_checks},
+        {"rejected_paths", r.rejected_paths},
+        {"shortcuts", r.shortcuts},
+        {"bytes_per_node", r.bytes_per_node},
+        {"path_length_raw", r.path_length_raw},
+        {"path_length", r.path_length},
+    };
+    std::string out = "{\n";
+    for (const auto& [k, v] : fields) out += "  \"" + std::string(k) + "\": " + v.dump() + ",\n";
+    out += "  \"path\": [";
+    for (std::size_t w = 0; w < r.waypoints(); ++w) {
+        json q = json::array();
+        for (std::size_t c = 0; c < r.stride; ++c) q.push_back(r.path[w * r.stride + c]);
+        out += (w ? ",\n    " : "\n    ") + q.dump();
+    }
+    out += r.waypoints() ? "\n  ]\n}\n" : "]\n}\n";
+    return out;
+}
+
+void print_summary(const Model& m, const Sequence& seq, const Settings& st, const PlanResult& r) {
+    if (r.solved) {
+        std::printf("solved in %.4f s, %llu iterations, sequence %s (%s)\n", r.time_s,
+                    static_cast<unsigned long long>(r.iterations), seq.name.c_str(), sequence_text(m, seq).c_str());
+    } else {
+        const std::string why = r.stop == StopReason::IterationLimit
+                                    ? "iteration limit " + std::to_string(st.iteration_limit) + " reached"
+                                    : "time limit " + fmt("%g", st.time_limit) + " s reached";
+        std::printf("not solved: %s after %.4f s, %llu iterations, sequence %s (%s)\n", why.c_str(), r.time_s,
+                    static_cast<unsigned long long>(r.iterations), seq.name.c_str(), sequence_text(m, seq).c_str());
+    }
+    for (const auto& l : r.levels)
+        std::printf("  %-12s %-14s %8llu nodes%s\n", l.name.c_str(), space_name(m.levels[l.level]).c_str(),
+                    static_cast<unsigned long long>(l.nodes), l.connected ? "  (path)" : "");
+    std::printf("  collision checks %llu", static_cast<unsigned long long>(r.collision_checks));
+    if (r.rejected_paths) std::printf(", %u tree paths rejected at resolution/10", r.rejected_paths);
+    std::printf("\n");
+    if (r.solved) {
+        std::printf("  path length %.4f", r.path_length_raw);
+        if (st.simplify) std::printf(" -> %.4f after %u shortcuts (%.4f s)", r.path_length, r.shortcuts, r.simplify_time_s);
+        std::printf(", %zu waypoints\n", r.waypoints());
+        if (r.shortcut_rejected) std::printf("  note: the FCL check refused the shortcut path; the tree path is kept\n");
+    }
+}
+
+}  // namespace
+
+int plan(Args args) {
+    PlanArgs a;
+    if (const std::string err = parse_args(args, a); !err.empty()) return usage_error(err);
+
+    // Installed first: a signal during compilation still ends the run with 130 and no file.
+    const std::atomic<bool>& g_stop = install_interrupt_handlers();
+    CompileOptions options;
+    options.overrides = a.overrides;
+    auto compiled = compile_file(a.file, options);
+    if (!compiled) {
+        std::fputs(render(compiled.error()).c_str(), stderr);
+        return 2;
+    }
+    const Model& model = *compiled;
+    Settings st = model.problem.settings;
+    if (a.seed) st.seed = *a.seed;
+    if (a.time) st.time_limit = *a.time;
+    if (a.iterations) st.iteration_limit = *a.iterations;
+    if (a.no_simplify) st.simplify = false;
+
+    if (model.problem.sequences.empty()) {
+        std::fprintf(stderr, "qsplan: %s has no sequence to plan with\n", a.file.c_str());
+        return 2;
+    }
+    const Sequence* seq = &model.problem.sequences.front();
+    if (!a.sequence.empty()) {
+        seq = nullptr;
+        for (const auto& s : model.problem.sequences)
+            if (s.name == a.sequence) seq = &s;
+        if (!seq) {
+            std::string known;
+            for (const auto& s : model.problem.sequences) known += "\n  " + s.name + " = " + sequence_text(model, s);
+            std::fprintf(stderr, "qsplan: %s has no sequence '%s'; its sequences are:%s\n", a.file.c_str(),
+                         a.sequence.c_str(), known.c_str());
+            return 2;
+        }
+    }
+    if (const std::string err = check_sequence(model, *seq); !err.empty()) {
+        std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), err.c_str());
+        return 2;
+    }
+
+    NativeChecker native(model);
+    FclChecker fcl(model);
+    // Both checkers must agree that the ends are free: `qsplan verify` checks the start with FCL.
+    for (const auto& [what, q] : {std::pair<const char*, const std::vector<double>*>{"start", &model.problem.start},
+                                  {"goal", &model.problem.goal}}) {
+        auto err = a.checker == "native" ? endpoint_error(model, native, what, *q) : std::nullopt;
+        if (!err) err = endpoint_error(model, fcl, what, *q);
+        if (err) {
+            std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), err->c_str());
+            return 2;
+        }
+    }
+
+    const PlanResult r = a.checker == "fcl" ? plan_qrrt(model, *seq, st, fcl, fcl, &g_stop)
+                                            : plan_qrrt(model, *seq, st, native, fcl, &g_stop);
+    if (r.stop == StopReason::Interrupted || g_stop.load()) {
+        std::fprintf(stderr, "qsplan: interrupted after %.3f s, %llu iterations; no output written\n", r.time_s,
+                     static_cast<unsigned long long>(r.iterations));
+        return 130;
+    }
+    print_summary(model, *seq, st, r);
+    if (!a.out.empty() && !g_stop.load()) {
+        auto written = write_file_atomically(a.out, result_json(model, *seq, st, a, r));
+        if (!written) {
+            std::fprintf(stderr, "qsplan: %s\n", written.error().c_str());
+            return 2;
+        }
+    }
+    return r.solved ? 0 : 1;
 }
 
 }  // namespace qs::cli

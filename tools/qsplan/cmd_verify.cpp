@@ -1,13 +1,202 @@
-// Placeholder until the verify subcommand lands; replaced by its implementation in this same series.
+// qsplan verify FILE.qs PATH.json [--set NAME=VALUE]...
+// Re-checks a path written by `qsplan FILE.qs --out PATH.json` with the FCL checker, at ten times
+// the problem's resolution: every state interpolate(a, b, i / n) of every segment, the same states
+// the planner's final check accepted. The `--set` values recorded in PATH.json are applied unless
+// the command line gives its own. Exit 0 valid, 1 invalid (the first bad segment is reported),
+// 2 bad input (unreadable or malformed file, wrong dimension, out of bounds).
+#include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "dsl/frontend.hpp"
+#include "engine/collision.hpp"
+#include "engine/fcl_checker.hpp"
+#include "engine/motion.hpp"
+#include "engine/space.hpp"
 #include "tools/qsplan/commands.hpp"
+#include "tools/qsplan/path_json.hpp"
 
 namespace qs::cli {
 
-int verify(Args) {
-    std::fputs("qsplan: 'verify' is not built yet\n", stderr);
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+int usage_error(const std::string& message) {
+    std::fprintf(stderr, "qsplan verify: %s\nusage: qsplan verify FILE.qs PATH.json [--set NAME=VALUE]...\n",
+                 message.c_str());
     return 2;
+}
+
+std::string config_text(const double* q, std::size_t n) {
+    std::string s = "(";
+    char buf[32];
+    for (std::size_t i = 0; i < n; ++i) {
+        std::snprintf(buf, sizeof buf, "%.17g", q[i]);
+        s += (i ? ", " : "") + std::string(buf);
+    }
+    return s + ")";
+}
+
+// The overrides the plan recorded, if the file holds any; the error when they are malformed.
+Expected<std::vector<Override>, std::string> recorded_overrides(const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return fail(file + ": cannot read the file");
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const nlohmann::json doc = nlohmann::json::parse(buffer.str(), nullptr, false);
+    if (doc.is_discarded()) return fail(file + ": not valid JSON");
+    std::vector<Override> out;
+    if (!doc.is_object() || !doc.contains("overrides")) return out;
+    const auto& o = doc["overrides"];
+    if (!o.is_array()) return fail(file + ": \"overrides\" should be an array");
+    for (const auto& e : o) {
+        if (!e.is_object() || !e.contains("name") || !e["name"].is_string() || !e.contains("value") ||
+            !e["value"].is_number())
+            return fail(file + ": each of \"overrides\" should be {\"name\": ..., \"value\": ...}");
+        out.push_back({e["name"].get<std::string>(), e["value"].get<double>()});
+    }
+    return out;
+}
+
+// Empty when q lies in the level's space; else what is wrong with it.
+std::string bounds_error(const Metric& m, const double* q) {
+    char buf[160];
+    for (std::size_t i = 0; i < m.stride();) {
+        if (m.kind[i] == CoordKind::Quat) {
+            const double n = std::sqrt(q[i] * q[i] + q[i + 1] * q[i + 1] + q[i + 2] * q[i + 2] + q[i + 3] * q[i + 3]);
+            if (!(std::fabs(n - 1) <= 1e-6)) {
+                std::snprintf(buf, sizeof buf, "its rotation quaternion has norm %.9g, not 1", n);
+                return buf;
+            }
+            i += 4;
+            continue;
+        }
+        const double lo = m.kind[i] == CoordKind::Wrapped ? -kPi : m.lower[i];
+        const double hi = m.kind[i] == CoordKind::Wrapped ? kPi : m.upper[i];
+        const double tol = 1e-9 * std::max(1.0, hi - lo);
+        if (!(q[i] >= lo - tol && q[i] <= hi + tol)) {
+            std::snprintf(buf, sizeof buf, "coordinate %zu = %.17g is outside [%.17g, %.17g]", i, q[i], lo, hi);
+            return buf;
+        }
+        ++i;
+    }
+    return {};
+}
+
+}  // namespace
+
+int verify(Args args) {
+    std::vector<std::string> files;
+    std::vector<Override> overrides;
+    bool cli_overrides = false;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        if (args[i] == "--set") {
+            if (i + 1 >= args.size()) return usage_error("--set needs NAME=VALUE");
+            auto o = parse_override(args[++i]);
+            if (!o) return usage_error("--set " + std::string(args[i]) + ": " + o.error());
+            overrides.push_back(*o);
+            cli_overrides = true;
+        } else if (!args[i].empty() && args[i][0] == '-') {
+            return usage_error("unknown option '" + std::string(args[i]) + "'");
+        } else {
+            files.emplace_back(args[i]);
+        }
+    }
+    if (files.size() != 2) return usage_error("expected FILE.qs and PATH.json");
+    const std::string& qs_file = files[0];
+    const std::string& path_file = files[1];
+
+    if (!cli_overrides) {
+        auto rec = recorded_overrides(path_file);
+        if (!rec) {
+            std::fprintf(stderr, "qsplan verify: %s\n", rec.error().c_str());
+            return 2;
+        }
+        overrides = *rec;
+        for (const auto& o : overrides)
+            std::printf("applying --set %s=%.17g recorded in %s\n", o.name.c_str(), o.value, path_file.c_str());
+    }
+    CompileOptions options;
+    options.overrides = overrides;
+    auto compiled = compile_file(qs_file, options);
+    if (!compiled) {
+        std::fputs(render(compiled.error()).c_str(), stderr);
+        return 2;
+    }
+    const Model& model = *compiled;
+    auto loaded = load_path_json(path_file, model);
+    if (!loaded) {
+        std::fprintf(stderr, "qsplan verify: %s\n", loaded.error().c_str());
+        return 2;
+    }
+    const std::vector<double>& path = *loaded;
+    const Level& full = model.full_level();
+    const std::size_t level = model.levels.size() - 1;
+    const Metric m = metric_for(full);
+    const std::size_t stride = m.stride();
+    const std::size_t waypoints = stride ? path.size() / stride : 0;
+    if (waypoints == 0) {
+        std::fprintf(stderr, "qsplan verify: %s: the path is empty (was the plan solved?)\n", path_file.c_str());
+        return 2;
+    }
+    for (std::size_t w = 0; w < waypoints; ++w) {
+        const std::string err = bounds_error(m, path.data() + w * stride);
+        if (!err.empty()) {
+            std::fprintf(stderr, "qsplan verify: %s: configuration %zu is not in the space of robot `%s`: %s\n",
+                         path_file.c_str(), w, model.robot_name.c_str(), err.c_str());
+            return 2;
+        }
+    }
+
+    // The path must join the problem's start and goal.
+    const double* first = path.data();
+    const double* last = path.data() + (waypoints - 1) * stride;
+    if (distance(m, first, model.problem.start.data()) > 1e-9) {
+        std::printf("path invalid: it starts at %s, not at the problem's start %s\n", config_text(first, stride).c_str(),
+                    config_text(model.problem.start.data(), stride).c_str());
+        return 1;
+    }
+    if (distance(m, last, model.problem.goal.data()) > 1e-9) {
+        std::printf("path invalid: it ends at %s, not at the problem's goal %s\n", config_text(last, stride).c_str(),
+                    config_text(model.problem.goal.data(), stride).c_str());
+        return 1;
+    }
+
+    FclChecker fcl(model);
+    if (auto c = fcl.find_contact(level, first)) {
+        std::printf("path invalid: its first configuration %s is in collision: %s\n", config_text(first, stride).c_str(),
+                    describe(model, *c).c_str());
+        return 1;
+    }
+    const double resolution = fine_resolution(model.problem.settings.resolution);
+    const double step = edge_step(m, resolution);
+    std::uint64_t states = 1;
+    std::vector<double> state;
+    for (std::size_t s = 0; s + 1 < waypoints; ++s) {
+        const double* a = path.data() + s * stride;
+        const double* b = a + stride;
+        std::uint32_t n = 0;
+        const std::uint32_t bad = first_colliding_state(fcl, m, level, a, b, step, n, state);
+        if (bad == 0) {
+            states += n;
+            continue;
+        }
+        const auto contact = fcl.find_contact(level, state.data());
+        std::printf("path invalid: segment %zu (waypoint %zu -> %zu) collides at state %u of %u: %s: %s\n", s, s, s + 1,
+                    bad, n, config_text(state.data(), stride).c_str(),
+                    contact ? describe(model, *contact).c_str() : "in collision");
+        return 1;
+    }
+    std::printf("path valid: %zu segments, %llu states checked (FCL, resolution %g)\n", waypoints - 1,
+                static_cast<unsigned long long>(states), resolution);
+    return 0;
 }
 
 }  // namespace qs::cli

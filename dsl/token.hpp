@@ -1,0 +1,151 @@
+#pragma once
+// Tokens: the lexer's output, one structure of arrays. Every token keeps its byte span so that
+// each later stage can point a diagnostic at the exact text.
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "dsl/source.hpp"
+
+namespace qs::dsl {
+
+enum class Tok : std::uint8_t {
+    Eof, Newline, Ident, Keyword, Number, String,
+    LParen, RParen, LBrace, RBrace, Comma, Semi, Plus, Minus, Star, Slash, Equals, DotDot,
+    Error,  // already reported by the lexer
+};
+
+// Reserved words, sorted so that the enum value is the index found by binary search.
+enum class Kw : std::uint8_t {
+    At,
+    Base,
+    Body,
+    Bounds,
+    Box,
+    Capsule,
+    Continuous,
+    Deg,
+    Disk,
+    Fixed,
+    For,
+    From,
+    Goal,
+    GoalBias,
+    In,
+    Include,
+    Iterations,
+    Joint,
+    Keep,
+    Let,
+    Link,
+    Links,
+    Ms,
+    Next,
+    Off,
+    On,
+    Pi,
+    Planar,
+    Plane,
+    Position,
+    Problem,
+    Quotients,
+    Rad,
+    Radius,
+    Range,
+    Repeat,
+    Resolution,
+    Revolute,
+    Robot,
+    Rot,
+    Rpy,
+    S,
+    Seed,
+    SelfCollision,
+    Sequence,
+    Simplify,
+    Size,
+    Space,
+    Spatial,
+    Sphere,
+    Start,
+    Time,
+    To,
+    World,
+    None,
+};
+
+inline constexpr std::array<std::string_view, static_cast<std::size_t>(Kw::None)> kKeywords = {
+    "at",
+    "base",
+    "body",
+    "bounds",
+    "box",
+    "capsule",
+    "continuous",
+    "deg",
+    "disk",
+    "fixed",
+    "for",
+    "from",
+    "goal",
+    "goal_bias",
+    "in",
+    "include",
+    "iterations",
+    "joint",
+    "keep",
+    "let",
+    "link",
+    "links",
+    "ms",
+    "next",
+    "off",
+    "on",
+    "pi",
+    "planar",
+    "plane",
+    "position",
+    "problem",
+    "quotients",
+    "rad",
+    "radius",
+    "range",
+    "repeat",
+    "resolution",
+    "revolute",
+    "robot",
+    "rot",
+    "rpy",
+    "s",
+    "seed",
+    "self_collision",
+    "sequence",
+    "simplify",
+    "size",
+    "space",
+    "spatial",
+    "sphere",
+    "start",
+    "time",
+    "to",
+    "world",
+};
+
+[[nodiscard]] Kw keyword(std::string_view word);
+[[nodiscard]] inline std::string_view text(Kw k) { return kKeywords[static_cast<std::size_t>(k)]; }
+[[nodiscard]] std::string_view describe(Tok t);  // "`)`", "end of line", ...
+
+struct Tokens {
+    std::vector<Tok> kind;
+    std::vector<Kw> kw;  // Kw::None unless kind == Keyword
+    std::vector<std::uint32_t> begin, end;
+
+    [[nodiscard]] std::size_t size() const { return kind.size(); }
+};
+
+// Lexes one file; the result always ends with Eof. Bad characters and numbers become Error
+// tokens with a diagnostic.
+[[nodiscard]] Tokens lex(std::string_view text, std::uint32_t file, DiagSink& sink);
+
+}  // namespace qs::dsl

@@ -1,0 +1,140 @@
+#pragma once
+// Obstacle broad phases over axis-aligned boxes, built once, queried without allocation:
+//   Bvh:  a flat bounding-volume hierarchy, built top down and stored depth first (a node's left
+//         child follows it), queried with a caller-owned stack.
+//   Grid: a uniform grid of cells, each listing the items whose box meets it (compressed rows),
+//         queried with a caller-owned stamp per item so that an item met in several cells is
+//         tested once. The checker uses the grid: a body's box meets few cells and a cell holds
+//         few items, where the tree costs a dozen node tests per body.
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/math.hpp"
+
+namespace qs {
+
+struct Aabb {
+    Vec3 lo, hi;
+};
+
+inline bool overlaps(const Aabb& a, const Aabb& b) {
+    return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y &&
+           a.lo.z <= b.hi.z && b.lo.z <= a.hi.z;
+}
+
+class Bvh {
+public:
+    struct Node {
+        Aabb box;
+        std::uint32_t first = 0;  // leaf: first slot in items; inner: index of the right child
+        std::uint32_t count = 0;  // leaf: item count (> 0); inner: 0
+    };
+
+    Bvh() = default;
+    // Items are numbered by their position in `boxes`.
+    explicit Bvh(std::span<const Aabb> boxes, std::uint32_t leaf_size = 4);
+
+    // Calls hit(item) for every item whose box overlaps `query`, in tree order, until hit
+    // returns true; returns whether it did. `stack` holds at least stack_size() entries.
+    template <class Hit>
+    bool any(const Aabb& query, std::uint32_t* stack, Hit&& hit) const {
+        if (nodes_.empty()) return false;
+        std::uint32_t top = 0;
+        stack[top++] = 0;
+        while (top > 0) {
+            const Node& n = nodes_[stack[--top]];
+            if (!overlaps(n.box, query)) continue;
+            if (n.count > 0) {
+                for (std::uint32_t k = n.first; k < n.first + n.count; ++k)
+                    if (overlaps(item_box_[k], query) && hit(items_[k])) return true;
+            } else {
+                const auto self = static_cast<std::uint32_t>(&n - nodes_.data());
+                stack[top++] = n.first;
+                stack[top++] = self + 1;
+            }
+        }
+        return false;
+    }
+
+    [[nodiscard]] std::size_t stack_size() const { return depth_ + 2; }
+    [[nodiscard]] std::span<const Node> nodes() const { return nodes_; }
+    [[nodiscard]] std::size_t size() const { return items_.size(); }
+
+private:
+    std::uint32_t build(std::uint32_t begin, std::uint32_t end, std::uint32_t depth,
+                        std::span<const Aabb> boxes);
+
+    std::vector<Node> nodes_;
+    std::vector<std::uint32_t> items_;  // item numbers in leaf order
+    std::vector<Aabb> item_box_;        // their boxes, in the same order
+    std::uint32_t leaf_size_ = 4;
+    std::uint32_t depth_ = 0;
+};
+
+class Grid {
+public:
+    // Per-query scratch: a stamp per item and the current query's stamp.
+    struct Scratch {
+        std::vector<std::uint32_t> stamp;
+        std::uint32_t now = 0;
+    };
+
+    Grid() = default;
+    // `planar`: every box spans z = 0, so the grid has one layer. Roughly `cells_per_item` cells
+    // per item, none smaller than the median item box.
+    explicit Grid(std::span<const Aabb> boxes, bool planar, double cells_per_item = 4);
+
+    [[nodiscard]] Scratch make_scratch() const { return {std::vector<std::uint32_t>(boxes_.size(), 0), 0}; }
+
+    // Calls hit(item) once for every item whose box overlaps `query`, until hit returns true;
+    // returns whether it did.
+    template <class Hit>
+    bool any(const Aabb& query, Scratch& scratch, Hit&& hit) const {
+        if (boxes_.empty()) return false;
+        if (query.hi.x < lo_.x || query.hi.y < lo_.y || query.hi.z < lo_.z || query.lo.x > hi_.x ||
+            query.lo.y > hi_.y || query.lo.z > hi_.z)
+            return false;
+        if (++scratch.now == 0) {  // wrapped: forget every stamp
+            std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0u);
+            scratch.now = 1;
+        }
+        const std::uint32_t now = scratch.now;
+        const std::uint32_t x0 = cell(query.lo.x, lo_.x, inv_.x, n_[0]), x1 = cell(query.hi.x, lo_.x, inv_.x, n_[0]);
+        const std::uint32_t y0 = cell(query.lo.y, lo_.y, inv_.y, n_[1]), y1 = cell(query.hi.y, lo_.y, inv_.y, n_[1]);
+        const std::uint32_t z0 = cell(query.lo.z, lo_.z, inv_.z, n_[2]), z1 = cell(query.hi.z, lo_.z, inv_.z, n_[2]);
+        for (std::uint32_t z = z0; z <= z1; ++z)
+            for (std::uint32_t y = y0; y <= y1; ++y) {
+                const std::uint32_t row = (z * n_[1] + y) * n_[0];
+                const std::uint32_t begin = start_[row + x0], end = start_[row + x1 + 1];
+                for (std::uint32_t k = begin; k < end; ++k) {
+                    const std::uint32_t item = items_[k];
+                    if (scratch.stamp[item] == now) continue;
+                    scratch.stamp[item] = now;
+                    if (overlaps(boxes_[item], query) && hit(item)) return true;
+                }
+            }
+        return false;
+    }
+
+    [[nodiscard]] std::size_t cells() const { return start_.empty() ? 0 : start_.size() - 1; }
+    [[nodiscard]] std::size_t entries() const { return items_.size(); }
+
+private:
+    // Branch-free clamp into [0, n - 1] (random queries make the branches unpredictable).
+    static std::uint32_t cell(double v, double lo, double inv, std::uint32_t n) {
+        const double c = std::min(std::max((v - lo) * inv, 0.0), static_cast<double>(n - 1));
+        return static_cast<std::uint32_t>(c);
+    }
+
+    Vec3 lo_, hi_, inv_;  // grid bounds and cells per unit length
+    std::uint32_t n_[3] = {1, 1, 1};
+    // Cells in x-major rows; a row's cells are consecutive so that a query's x range in one row
+    // is one span of items_ (an item meeting several of those cells appears several times).
+    std::vector<std::uint32_t> start_;  // cells + 1 offsets into items_
+    std::vector<std::uint32_t> items_;
+    std::vector<Aabb> boxes_;
+};
+
+}  // namespace qs

@@ -1,0 +1,415 @@
+#include "engine/collision.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <vector>
+
+#include "engine/broadphase.hpp"
+#include "engine/kinematics.hpp"
+#include "engine/narrowphase.hpp"
+
+namespace qs {
+
+namespace {
+
+[[gnu::always_inline]] inline Aabb bounds(const np::Shape& s) {
+    if (s.kind == ShapeKind::Box) {
+        const double* m = s.pose.rot.m;
+        const Vec3 h = s.half;
+        const Vec3 e{std::fabs(m[0]) * h.x + std::fabs(m[1]) * h.y + std::fabs(m[2]) * h.z,
+                     std::fabs(m[3]) * h.x + std::fabs(m[4]) * h.y + std::fabs(m[5]) * h.z,
+                     std::fabs(m[6]) * h.x + std::fabs(m[7]) * h.y + std::fabs(m[8]) * h.z};
+        return {s.pose.pos - e, s.pose.pos + e};
+    }
+    const double r = s.radius;
+    return {{std::min(s.a.x, s.b.x) - r, std::min(s.a.y, s.b.y) - r, std::min(s.a.z, s.b.z) - r},
+            {std::max(s.a.x, s.b.x) + r, std::max(s.a.y, s.b.y) + r, std::max(s.a.z, s.b.z) + r}};
+}
+
+// At most this many obstacles: scan them linearly (SoA boxes) instead of querying the grid
+// (callgrind, kuka_iiwa.qs with 15 obstacles: 4595 instructions per query scanning, 5138 with
+// the grid, whose cell arithmetic and stamps cost ~225 per body).
+constexpr std::size_t kLinearObstacles = 16;
+// At most this many: the reach-ball test (a scan over every obstacle box per test).
+constexpr std::size_t kBallObstacles = 24;
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+
+}  // namespace
+
+struct NativeChecker::Impl {
+    std::vector<np::Shape> obstacles;  // boxes, then spheres, then capsules (Contact numbering)
+    Grid grid;
+    bool linear = false;  // few obstacles: linear scan over the SoA boxes below
+    bool ball = false;    // few enough obstacles for the reach-ball test
+    bool planar = false;  // a plane world whose geometry is verified to lie at z = 0
+    bool planar_fk = false;  // and a chain that stays in it, with disk and capsule bodies only
+    // A planar frame: the rotation's upper 2x2 block (row major) and the origin's x, y.
+    struct Frame2 {
+        double m0, m1, m3, m4, x, y;
+    };
+    std::vector<Frame2> frames2;
+    // The frame-0 reach test of a fixed base depends only on the base position: cached.
+    Vec3 fixed_base_at{NAN, NAN, NAN};
+    std::vector<std::int8_t> fixed_base_clear;  // per level: -1 unknown, 0 no, 1 yes
+    // Obstacle boxes as structure of arrays, for the linear scan and the reach test.
+    std::vector<double> olx, oly, olz, ohx, ohy, ohz;
+    // Scratch for one configuration, sized once for the largest level.
+    Grid::Scratch grid_scratch;
+    std::vector<Pose> frames;
+    std::vector<LinkStep> steps;
+    std::vector<np::Shape> body;  // world shapes, indexed by body number
+    std::vector<Aabb> body_box;
+    std::vector<Pose> local;          // body frames in their link frames
+    std::vector<Vec3> local_a, local_b;  // capsule ends / sphere centre in the link frame
+    // reach[level][j]: an upper bound on the distance from frame j's origin to any point of the
+    // level's bodies on frames >= j (negative: there are none). If the ball of that radius
+    // misses every obstacle box, no later body can hit an obstacle.
+    std::vector<std::vector<double>> reach;
+    // The self pair that last ended a first_collision query, tried first: planning queries come
+    // in runs of nearby configurations. It changes only the order of the tests, never the verdict.
+    // (The same for obstacle hits cost more than it saved: the body had to be placed twice.)
+    std::uint32_t last_pair = kNone;
+
+    explicit Impl(const Model& m) {
+        const Obstacles& o = m.obstacles;
+        obstacles.reserve(o.size());
+        for (std::size_t i = 0; i < o.box_pose.size(); ++i)
+            obstacles.push_back(np::make_shape(ShapeKind::Box, o.box_pose[i], o.box_half[i], 0));
+        for (std::size_t i = 0; i < o.sphere_center.size(); ++i) {
+            Pose p;
+            p.pos = o.sphere_center[i];
+            obstacles.push_back(np::make_shape(ShapeKind::Sphere, p, {}, o.sphere_radius[i]));
+        }
+        for (std::size_t i = 0; i < o.capsule_pose.size(); ++i)
+            obstacles.push_back(np::make_shape(ShapeKind::Capsule, o.capsule_pose[i],
+                                               {o.capsule_half_length[i], 0, 0}, o.capsule_radius[i]));
+        std::vector<Aabb> boxes(obstacles.size());
+        for (std::size_t i = 0; i < obstacles.size(); ++i) {
+            boxes[i] = bounds(obstacles[i]);
+            olx.push_back(boxes[i].lo.x);
+            oly.push_back(boxes[i].lo.y);
+            olz.push_back(boxes[i].lo.z);
+            ohx.push_back(boxes[i].hi.x);
+            ohy.push_back(boxes[i].hi.y);
+            ohz.push_back(boxes[i].hi.z);
+        }
+        linear = obstacles.size() <= kLinearObstacles;
+        ball = obstacles.size() <= kBallObstacles;
+        planar = m.world == WorldKind::Plane;
+        for (const np::Shape& ob : obstacles)
+            planar = planar && (ob.kind == ShapeKind::Box ? flat(ob.pose) : ob.a.z == 0 && ob.b.z == 0);
+        fixed_base_clear.assign(m.levels.size(), -1);
+        ball_stats.assign(m.levels.size(), {});
+        frames2.resize(m.chain.links() + 1);
+        grid = Grid(boxes, m.world == WorldKind::Plane);
+        grid_scratch = grid.make_scratch();
+        frames.resize(m.chain.links() + 1);
+        steps = link_steps(m.chain);
+        const Bodies& b = m.bodies;
+        body.resize(b.size());
+        body_box.resize(b.size());
+        local = b.local;
+        local_a.resize(b.size());
+        local_b.resize(b.size());
+        std::vector<double> extent(b.size());
+        for (std::size_t i = 0; i < b.size(); ++i) {
+            // Fixed per body: kind, extents, radius; and the link-frame end points.
+            body[i] = np::make_shape(b.kind[i], b.local[i], b.half[i], b.radius[i]);
+            local_a[i] = body[i].a;
+            local_b[i] = body[i].b;
+            extent[i] = b.kind[i] == ShapeKind::Box ? norm(b.local[i].pos) + norm(b.half[i])
+                                                    : std::max(norm(local_a[i]), norm(local_b[i])) + b.radius[i];
+        }
+        planar_fk = planar;  // the planar reach test also relies on every obstacle spanning z = 0
+        for (const LinkStep& st : steps) planar_fk = planar_fk && flat(st.next) && (st.axis == -1 || st.axis == 2);
+        for (std::size_t i = 0; i < b.size(); ++i)
+            planar_fk = planar_fk && b.kind[i] != ShapeKind::Box && local_a[i].z == 0 && local_b[i].z == 0;
+        for (const Level& l : m.levels) {
+            std::vector<double> r(std::size_t{l.links} + 1, -1.0);
+            for (std::uint32_t i = l.body_begin; i < l.body_end; ++i)
+                r[b.frame[i]] = std::max(r[b.frame[i]], extent[i]);
+            for (std::size_t j = l.links; j-- > 0;)
+                if (r[j + 1] >= 0) r[j] = std::max(r[j], norm(steps[j].next.pos) + r[j + 1]);
+            // Rounding in the bound and in the kinematics must not let a touching pair through.
+            for (double& v : r)
+                if (v >= 0) v = v * (1 + 1e-9) + 1e-12;
+            reach.push_back(std::move(r));
+        }
+    }
+
+    // The frame-0 reach test of a moving base, per level, is skipped while it rarely succeeds
+    // (a robot whose reach spans the obstacles): one try in 16 keeps the figures current.
+    struct BallStats {
+        std::uint32_t tries = 0, wins = 0, skipped = 0;
+        bool worth_trying() {
+            if (tries < 32 || wins * 8 >= tries || ++skipped % 16 == 0) return true;
+            return false;
+        }
+        void record(bool win) {
+            ++tries;
+            wins += win;
+            if (tries == 1024) tries /= 2, wins /= 2;
+        }
+    };
+    std::vector<BallStats> ball_stats;
+
+    // Whether the ball (c, r) misses every obstacle box, with a margin for rounding in c.
+    // kPlanar: c.z = 0 and every box spans z = 0, so the z gap is zero.
+    template <bool kPlanar>
+    [[nodiscard]] bool ball_clear(Vec3 c, double r) const {
+        if (r < 0) return true;
+        const double rr = r + 1e-9 * (std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z));
+        const double r2 = rr * rr;
+        const std::size_t n = olx.size();
+        bool hit = false;
+        for (std::size_t k = 0; k < n; ++k) {
+            const double dx = std::max(std::max(olx[k] - c.x, c.x - ohx[k]), 0.0);
+            const double dy = std::max(std::max(oly[k] - c.y, c.y - ohy[k]), 0.0);
+            if constexpr (kPlanar) {
+                hit |= dx * dx + dy * dy <= r2;
+            } else {
+                const double dz = std::max(std::max(olz[k] - c.z, c.z - ohz[k]), 0.0);
+                hit |= dx * dx + dy * dy + dz * dz <= r2;
+            }
+        }
+        return !hit;
+    }
+
+    // Places body i from its link frame. Capsule end points and sphere centres are mapped from
+    // link-frame points precomputed once; only boxes need the full rotation product.
+    [[gnu::always_inline]] void place_body(std::uint32_t i, const Pose& frame) {
+        np::Shape& s = body[i];
+        if (s.kind == ShapeKind::Box) {
+            s.pose = frame * local[i];
+        } else {
+            s.a = frame * local_a[i];
+            s.b = s.kind == ShapeKind::Capsule ? frame * local_b[i] : s.a;
+        }
+        body_box[i] = bounds(s);
+    }
+
+    // Body shape s against obstacle k. In a planar scene a capsule or disk against a box (all at
+    // z = 0, boxes turned about z) takes the 2D test, which computes the same numbers as the 3D
+    // one without the terms that are exactly zero there.
+    [[gnu::always_inline]] bool overlap(const np::Shape& s, std::size_t k) const {
+        const np::Shape& o = obstacles[k];
+        if (planar && s.kind != ShapeKind::Box && o.kind == ShapeKind::Box && s.a.z == 0 && s.b.z == 0)
+            return np::segment_box_within_planar(s.a, s.b, o.pose, o.half, s.radius);
+        return np::overlap(s, o);
+    }
+
+    // Planar counterparts of next_frame and place_body (see collide_impl).
+    [[gnu::always_inline]] static void next_frame2(const LinkStep& st, const Frame2& p, const double* joints, Frame2& o) {
+        const Vec3 n = st.next.pos;
+        o.x = (p.m0 * n.x + p.m1 * n.y) + p.x;
+        o.y = (p.m3 * n.x + p.m4 * n.y) + p.y;
+        if (st.next_rotates) {
+            const double* b = st.next.rot.m;
+            o.m0 = p.m0 * b[0] + p.m1 * b[3];
+            o.m1 = p.m0 * b[1] + p.m1 * b[4];
+            o.m3 = p.m3 * b[0] + p.m4 * b[3];
+            o.m4 = p.m3 * b[1] + p.m4 * b[4];
+        } else {
+            o.m0 = p.m0, o.m1 = p.m1, o.m3 = p.m3, o.m4 = p.m4;
+        }
+        if (st.axis < 0) return;
+        double sn = 0, cs = 1;
+        sin_cos(st.sign * joints[st.coordinate], sn, cs);
+        const double a0 = o.m0, b0 = o.m1, a1 = o.m3, b1 = o.m4;
+        o.m0 = cs * a0 + sn * b0;
+        o.m1 = cs * b0 - sn * a0;
+        o.m3 = cs * a1 + sn * b1;
+        o.m4 = cs * b1 - sn * a1;
+    }
+
+    [[gnu::always_inline]] void place_body2(std::uint32_t i, const Frame2& f) {
+        np::Shape& s = body[i];
+        const Vec3 la = local_a[i];
+        s.a = {(f.m0 * la.x + f.m1 * la.y) + f.x, (f.m3 * la.x + f.m4 * la.y) + f.y, 0};
+        if (s.kind == ShapeKind::Capsule) {
+            const Vec3 lb = local_b[i];
+            s.b = {(f.m0 * lb.x + f.m1 * lb.y) + f.x, (f.m3 * lb.x + f.m4 * lb.y) + f.y, 0};
+        } else {
+            s.b = s.a;
+        }
+        body_box[i] = bounds(s);
+    }
+
+    // The obstacle hit by body i (placed), or kNone.
+    [[gnu::always_inline]] std::uint32_t hit_obstacle(std::uint32_t i) {
+        const np::Shape& s = body[i];
+        const Aabb& q = body_box[i];
+        if (linear) {
+            // Short-circuit box cull: most obstacles fail on x already. (A branch-free mask over
+            // all of them cost more instructions: GCC does not vectorise it at -O3 for x86-64.)
+            const std::size_t n = olx.size();
+            for (std::size_t k = 0; k < n; ++k)
+                if (olx[k] <= q.hi.x && q.lo.x <= ohx[k] && oly[k] <= q.hi.y && q.lo.y <= ohy[k] &&
+                    olz[k] <= q.hi.z && q.lo.z <= ohz[k] && overlap(s, k))
+                    return static_cast<std::uint32_t>(k);
+            return kNone;
+        }
+        std::uint32_t which = kNone;
+        (void)grid.any(q, grid_scratch, [&](std::uint32_t k) {
+            if (!overlap(s, k)) return false;
+            which = k;
+            return true;
+        });
+        return which;
+    }
+
+    // Forward kinematics fused with the obstacle test: each link frame is computed when its
+    // first body is reached, so a hit on an early link skips the rest of the chain. With few
+    // obstacles, a ball around each new frame bounding every later body ends the obstacle tests
+    // once it clears them all (and the query, when the level has no self pairs). Self pairs
+    // follow once every body is placed. Returns whether configuration q collides.
+    template <bool kWantContact>
+    bool collide(const Model& m, std::size_t level_index, const double* q, Contact* contact) {
+        const Level& l = m.levels[level_index];
+        if (planar_fk && (l.base != BaseMode::None || flat(m.chain.base_pose)) &&
+            l.base != BaseMode::R3 && l.base != BaseMode::SE3)
+            return collide_impl<kWantContact, true>(m, level_index, q, contact);
+        return collide_impl<kWantContact, false>(m, level_index, q, contact);
+    }
+
+    // A pose that keeps the plane z = 0 in place (a rotation about z, no z offset).
+    static bool flat(const Pose& p) {
+        const double* r = p.rot.m;
+        return p.pos.z == 0 && r[2] == 0 && r[5] == 0 && r[6] == 0 && r[7] == 0 && r[8] == 1;
+    }
+
+    // kPlanar: the chain stays in the plane (checked at construction), so frames keep the upper
+    // 2x2 block of the rotation and x, y: the same operations as the 3D path on the entries that
+    // are not exact zeros there, hence the same numbers and verdicts.
+    template <bool kWantContact, bool kPlanar>
+    bool collide_impl(const Model& m, std::size_t level_index, const double* q, Contact* contact) {
+        const Level& level = m.levels[level_index];
+        const Chain& chain = m.chain;
+        const double* joints = q + joint_offset(level.base);
+        const double* r = reach[level_index].data();
+        const std::uint32_t begin = level.body_begin, end = level.body_end;
+        const bool has_pairs = level.pair_begin < level.pair_end;
+        bool clear = obstacles.empty();
+        if (ball && !clear) {
+            const Vec3 at = base_position(chain, level.base, q);
+            if (level.base == BaseMode::None) {
+                if (at.x != fixed_base_at.x || at.y != fixed_base_at.y || at.z != fixed_base_at.z) {
+                    fixed_base_at = at;
+                    std::fill(fixed_base_clear.begin(), fixed_base_clear.end(), std::int8_t{-1});
+                }
+                std::int8_t& known = fixed_base_clear[level_index];
+                if (known < 0) known = ball_clear<kPlanar>(at, r[0]) ? 1 : 0;
+                clear = known == 1;
+            } else if (BallStats& st = ball_stats[level_index]; st.worth_trying()) {
+                clear = ball_clear<kPlanar>(at, r[0]);
+                st.record(clear);
+            }
+            if (clear && !has_pairs) return false;
+        }
+        if constexpr (kPlanar) {
+            Frame2& b = frames2[0];
+            switch (level.base) {
+                case BaseMode::R2: b = {1, 0, 0, 1, q[0], q[1]}; break;
+                case BaseMode::SE2: {
+                    double sn = 0, cs = 1;
+                    sin_cos(q[2], sn, cs);
+                    b = {cs, -sn, sn, cs, q[0], q[1]};
+                    break;
+                }
+                default: {
+                    const Pose& t = chain.base_pose;
+                    b = {t.rot.m[0], t.rot.m[1], t.rot.m[3], t.rot.m[4], t.pos.x, t.pos.y};
+                    break;
+                }
+            }
+        } else {
+            frames[0] = base_frame(chain, level, q);
+        }
+        std::size_t placed = 0;  // frames 0..placed are valid
+        // With self pairs the rest of the chain is needed anyway, and a ball test per frame
+        // costs about what it saves; without them a clear ball ends the query.
+        const bool ball_per_frame = ball && !has_pairs;
+        for (std::uint32_t i = begin; i < end; ++i) {
+            const std::size_t f = m.bodies.frame[i];
+            for (; placed < f; ++placed) {
+                if constexpr (kPlanar) {
+                    next_frame2(steps[placed], frames2[placed], joints, frames2[placed + 1]);
+                    if (ball_per_frame && ball_clear<true>({frames2[placed + 1].x, frames2[placed + 1].y, 0}, r[placed + 1]))
+                        return false;
+                } else {
+                    next_frame(steps[placed], frames[placed], joints, frames[placed + 1]);
+                    if (ball_per_frame && ball_clear<false>(frames[placed + 1].pos, r[placed + 1])) return false;
+                }
+            }
+            if constexpr (kPlanar) place_body2(i, frames2[f]);
+            else place_body(i, frames[f]);
+            if (clear) continue;
+            const std::uint32_t which = hit_obstacle(i);
+            if (which != kNone) {
+                if constexpr (kWantContact) *contact = {false, i, which};
+                return true;
+            }
+        }
+        const SelfPairs& p = m.self_pairs;
+        if constexpr (!kWantContact) {
+            if (last_pair >= level.pair_begin && last_pair < level.pair_end) {
+                const std::uint32_t a = p.a[last_pair], b = p.b[last_pair];
+                if (overlaps(body_box[a], body_box[b]) && np::overlap(body[a], body[b])) return true;
+            }
+        }
+        for (std::uint32_t k = level.pair_begin; k < level.pair_end; ++k) {
+            const std::uint32_t a = p.a[k], b = p.b[k];
+            if (overlaps(body_box[a], body_box[b]) && np::overlap(body[a], body[b])) {
+                if constexpr (kWantContact) *contact = {true, a, b};
+                else last_pair = k;
+                return true;
+            }
+        }
+        return false;
+    }
+};
+
+NativeChecker::NativeChecker(const Model& model) : model_(&model), impl_(std::make_unique<Impl>(model)) {}
+NativeChecker::~NativeChecker() = default;
+NativeChecker::NativeChecker(NativeChecker&&) noexcept = default;
+NativeChecker& NativeChecker::operator=(NativeChecker&&) noexcept = default;
+
+std::int64_t NativeChecker::first_collision(std::size_t level, std::span<const double> configs) {
+    const Level& l = model_->levels[level];
+    const std::size_t stride = l.stride;
+    // A level without coordinates has exactly one configuration.
+    const std::size_t count = stride ? configs.size() / stride : 1;
+    for (std::size_t c = 0; c < count; ++c) {
+        if (impl_->collide<false>(*model_, level, configs.data() + c * stride, nullptr)) {
+            checks_ += c + 1;
+            return static_cast<std::int64_t>(c);
+        }
+    }
+    checks_ += count;
+    return -1;
+}
+
+std::optional<Contact> NativeChecker::find_contact(std::size_t level, const double* q) {
+    ++checks_;
+    Contact c;
+    if (impl_->collide<true>(*model_, level, q, &c)) return c;
+    return std::nullopt;
+}
+
+std::string describe(const Model& model, const Contact& contact) {
+    const auto& names = model.bodies.name;
+    std::string s = "body " + names[contact.body] + " hits ";
+    if (contact.self) return s + "body " + names[contact.other] + " (self-collision)";
+    const Obstacles& o = model.obstacles;
+    std::size_t k = contact.other;
+    if (k < o.box_name.size()) return s + "box " + o.box_name[k];
+    k -= o.box_name.size();
+    if (k < o.sphere_name.size()) return s + "sphere " + o.sphere_name[k];
+    k -= o.sphere_name.size();
+    if (k < o.capsule_name.size()) return s + "capsule " + o.capsule_name[k];
+    return s + "obstacle #" + std::to_string(contact.other);
+}
+
+}  // namespace qs

@@ -1,0 +1,691 @@
+#include "engine/nearest.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+// The lower bound of the metric over a kd node's bounding box (in storage coordinates).
+//
+// Each coordinate k gets an offset: how far the query must move along k to enter the box's
+// interval [lo, hi] along k. A block's bound combines its offsets, the total is the weighted sum
+// of the blocks' bounds, exactly as qs::distance combines blocks.
+//   Linear: offset = distance from q_k to [lo, hi]; block bound sqrt(sum offset^2) is at most
+//     the Euclidean distance to any point of the box.
+//   Wrapped: the box holds an arc of the circle covering the points' angles (wrapped into
+//     [-pi, pi)); lo > hi marks an arc across the seam (from lo up through pi to hi), which keeps
+//     boxes tight for points on both sides of +-pi. offset = the circle distance from the query
+//     angle to that arc, at most |wrap_angle(p_k - q_k)| for every p in the box.
+//   Quaternion (block distance acos|q.p|): for unit q, p, |q -+ p|^2 = 2 -+ 2 q.p, so with
+//     c = min(|q - p|, |q + p|) we have |q.p| = 1 - c^2/2 and, since cos 2x = 1 - 2 sin^2 x,
+//     acos|q.p| = 2 asin(c/2), increasing in c on [0, 2]. Over the box, |q - p| >= A with
+//     A^2 = sum_k dist(q_k, [lo_k, hi_k])^2 and |q + p| = |-q - p| >= B likewise with -q, so
+//     c >= min(A, B) and acos|q.p| >= 2 asin(min(A, B)/2). The Maclaurin series
+//     2 asin(c/2) = c + c^3/24 + 3c^5/640 + ... has only non-negative terms for c in [0, 2], so
+//     its partial sum g(c) = c + c^3/24 + 3c^5/640 is a lower bound as well, and cheap.
+// Boxes are stored as floats rounded outward, so they only ever grow the true box.
+//
+// Leaf scans use the same idea per node: a lower bound of qs::distance from the partial sums
+// (sqrt(a) + sqrt(b) >= sqrt(a + b), and the chord |q -+ p| <= acos|q.p| for quaternions) rejects
+// most nodes before any sqrt or acos; a node that survives gets its distance computed with exactly
+// qs::distance's operations in qs::distance's order, so the value is bit-identical to it (in
+// builds without FMA contraction, the default on x86-64).
+//
+// Rounding: the bounds are sums of non-negative terms, each computed to a few ulps, so they exceed
+// their exact values by a relative 1e-15 at most. qs::distance's acos is ill-conditioned at 0: an
+// error e in |q.p| (a few ulps, more when stored quaternions are not exactly unit) moves the
+// angle by up to sqrt(2e). A box or node is therefore rejected only when its bound exceeds the
+// best distance by a relative 1e-12 plus an absolute margin: 1e-9 (1 + extent), and 1e-5 per
+// quaternion block, which covers quaternions whose norm is within 2.5e-11 of 1. The margin only
+// makes pruning more conservative; the answer is always chosen by qs::distance's value.
+
+namespace qs {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMaxStride = 256;  // Metric::block is 8 bits, so levels stay far below this
+
+// Floats just below / above x, for boxes that must contain x.
+inline float round_down(double x) {
+    float f = static_cast<float>(x);
+    if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    return f;
+}
+inline float round_up(double x) {
+    float f = static_cast<float>(x);
+    if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    return f;
+}
+
+// Distance from x to [lo, hi].
+inline double gap(double x, double lo, double hi) { return std::max({lo - x, x - hi, 0.0}); }
+
+// Circle distance from angle x in [-pi, pi) to the arc from lo forward to hi (across the seam
+// when lo > hi).
+inline double arc_offset(double x, double lo, double hi) {
+    double w = hi - lo;
+    if (w < 0) w += kTwoPi;
+    if (w >= kTwoPi) return 0;
+    double u = x - lo;
+    if (u < 0) u += kTwoPi;
+    else if (u >= kTwoPi) u -= kTwoPi;
+    if (u <= w) return 0;
+    return std::max(0.0, std::min(u - w, kTwoPi - u));
+}
+
+inline double chord_angle_bound(double c) {
+    const double c2 = c * c;
+    return c * (1 + c2 * (1.0 / 24 + c2 * (3.0 / 640)));
+}
+
+// wrap_angle (space.cpp) with its fast paths inlined; the same operations, so the same values.
+inline double wrap_diff(double d) {
+    if (d >= -kPi && d < kPi) return d;
+    if (d >= kPi && d < 3 * kPi) return d - kTwoPi;
+    if (d < -kPi && d >= -3 * kPi) return d + kTwoPi;
+    return wrap_angle(d);
+}
+
+// What the specialised kernels need of the metric.
+struct Shape {
+    std::size_t stride;
+    std::size_t joints_begin;  // the joint block: [joints_begin, stride), weight 1
+    bool has_joints;
+    double w_rot;              // the rotation block's weight
+    const std::uint8_t* wrapped;
+};
+
+// A level metric_for builds: P position coordinates (a weight-1 block, none when P = 0), a
+// rotation block (R = 1: one wrapped angle, R = 2: a quaternion, R = 0: none) and a weight-1
+// joint block (W: with wrapped coordinates).
+template <int P, int R, bool W>
+struct Kernel {
+    static constexpr std::size_t kRot = P;
+    static constexpr std::size_t kRotEnd = R == 0 ? P : R == 1 ? P + 1 : P + 4;
+
+    // Lower bound of the distance from q (qx: wrapped angles in [-pi, pi)) to the box.
+    static double box_bound(const Shape& s, const float* lo, const float* hi, const double* q, const double* qx) {
+        double total = 0;
+        if constexpr (P > 0) {
+            double g = 0;
+            for (std::size_t k = 0; k < P; ++k) {
+                const double o = gap(q[k], lo[k], hi[k]);
+                g += o * o;
+            }
+            total = std::sqrt(g);
+        }
+        if constexpr (R == 1) {
+            total += s.w_rot * arc_offset(qx[kRot], lo[kRot], hi[kRot]);
+        } else if constexpr (R == 2) {
+            double a = 0, b = 0;
+            for (std::size_t k = kRot; k < kRot + 4; ++k) {
+                const double o = gap(q[k], lo[k], hi[k]), om = gap(-q[k], lo[k], hi[k]);
+                a += o * o;
+                b += om * om;
+            }
+            total += s.w_rot * chord_angle_bound(std::sqrt(std::min(a, b)));
+        }
+        double g = 0;
+        for (std::size_t k = s.joints_begin; k < s.stride; ++k) {
+            const double o = W && s.wrapped[k] ? arc_offset(qx[k], lo[k], hi[k]) : gap(q[k], lo[k], hi[k]);
+            g += o * o;
+        }
+        return total + std::sqrt(g);
+    }
+
+    // qs::distance(q, p), or infinity once a lower bound of it exceeds limit (limit2 = limit^2).
+    static double distance(const Shape& s, const double* q, const double* p, double limit, double limit2) {
+        double sp = 0;
+        for (std::size_t k = 0; k < P; ++k) {
+            const double d = p[k] - q[k];
+            sp += d * d;
+        }
+        if (P > 0 && sp > limit2) return kInf;
+        double rot = 0, rot_lb = 0;
+        if constexpr (R == 1) {
+            const double d = wrap_diff(p[kRot] - q[kRot]);
+            rot = d * d;
+            rot_lb = s.w_rot * std::fabs(d);
+        } else if constexpr (R == 2) {
+            rot = std::fabs(q[kRot] * p[kRot] + q[kRot + 1] * p[kRot + 1] + q[kRot + 2] * p[kRot + 2] +
+                            q[kRot + 3] * p[kRot + 3]);
+            rot_lb = s.w_rot * std::sqrt(std::max(0.0, 2 - 2 * rot));
+        }
+        const double rest = limit - rot_lb;
+        if (!(rest >= 0)) return kInf;
+        const double rest2 = rest * rest;
+        double sj = 0;
+        std::size_t k = s.joints_begin;
+        for (; k + 4 <= s.stride; k += 4) {
+            for (std::size_t i = k; i < k + 4; ++i) {
+                double d = p[i] - q[i];
+                if (W && s.wrapped[i]) d = wrap_diff(d);
+                sj += d * d;
+            }
+            if (sp + sj > rest2) return kInf;
+        }
+        for (; k < s.stride; ++k) {
+            double d = p[k] - q[k];
+            if (W && s.wrapped[k]) d = wrap_diff(d);
+            sj += d * d;
+        }
+        if (sp + sj > rest2) return kInf;
+        // qs::distance's sum: the blocks in order, each weight times its value.
+        double total = 0;
+        if constexpr (P > 0) total = std::sqrt(sp);
+        if constexpr (R == 1) total += s.w_rot * std::sqrt(rot);
+        if constexpr (R == 2) total += s.w_rot * (rot >= 1.0 ? 0.0 : std::acos(rot));
+        if (s.has_joints) total += std::sqrt(sj);
+        return total;
+    }
+};
+
+// Any other metric: per-block loops over the coordinates' kinds.
+struct GenericKernel {
+    const Metric* m;
+    const std::uint32_t* block_begin;
+    const std::uint32_t* block_end;
+    std::size_t blocks;
+
+    double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
+        double total = 0;
+        for (std::size_t b = 0; b < blocks; ++b) {
+            double sa = 0, sb = 0;
+            for (std::size_t k = block_begin[b]; k < block_end[b]; ++k) {
+                double o;
+                switch (m->kind[k]) {
+                    case CoordKind::Wrapped: o = arc_offset(qx[k], lo[k], hi[k]); break;
+                    case CoordKind::Quat: {
+                        const double om = gap(-q[k], lo[k], hi[k]);
+                        sb += om * om;
+                        o = gap(q[k], lo[k], hi[k]);
+                        break;
+                    }
+                    default: o = gap(q[k], lo[k], hi[k]); break;
+                }
+                sa += o * o;
+            }
+            total += m->block_weight[b] *
+                     (m->block_is_quat[b] ? chord_angle_bound(std::sqrt(std::min(sa, sb))) : std::sqrt(sa));
+        }
+        return total;
+    }
+
+    double distance(const double* q, const double* p, double limit) const {
+        double total = 0;
+        for (std::size_t b = 0; b < blocks; ++b) {
+            std::size_t i = block_begin[b];
+            const double w = m->block_weight[b];
+            if (m->block_is_quat[b]) {
+                const double d = std::fabs(q[i] * p[i] + q[i + 1] * p[i + 1] + q[i + 2] * p[i + 2] + q[i + 3] * p[i + 3]);
+                total += w * std::sqrt(std::max(0.0, 2 - 2 * d));
+            } else {
+                double sum = 0;
+                for (; i < block_end[b]; ++i) {
+                    const double d = m->kind[i] == CoordKind::Wrapped ? wrap_diff(p[i] - q[i]) : p[i] - q[i];
+                    sum += d * d;
+                }
+                total += w * std::sqrt(sum);
+            }
+            if (total > limit) return kInf;
+        }
+        return qs::distance(*m, q, p);
+    }
+};
+
+}  // namespace
+
+NearestIndex::NearestIndex(const Metric& metric, const std::vector<double>* points)
+    : metric_(metric), points_(points), stride_(metric.stride()) {
+    assert(points_ != nullptr);
+    assert(stride_ > 0 && stride_ <= kMaxStride);
+    const std::size_t blocks = metric_.block_weight.size();
+    slack_abs_ = 1e-9 * (1 + metric_.extent);
+    for (std::size_t b = 0; b < blocks; ++b)
+        if (metric_.block_is_quat[b]) slack_abs_ += 1e-5 * metric_.block_weight[b];
+    block_begin_.assign(blocks, 0);
+    block_end_.assign(blocks, 0);
+    for (std::size_t k = stride_; k-- > 0;) block_begin_[metric_.block[k]] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < stride_; ++k) block_end_[metric_.block[k]] = static_cast<std::uint32_t>(k + 1);
+    wrapped_.resize(stride_);
+    for (std::size_t k = 0; k < stride_; ++k) wrapped_[k] = metric_.kind[k] == CoordKind::Wrapped ? 1 : 0;
+
+    // Recognise the layouts metric_for builds: [position block] [rotation block] [joint block].
+    const auto size_of = [&](std::size_t b) { return block_end_[b] - block_begin_[b]; };
+    const auto plain = [&](std::size_t b) {  // a weight-1 block of linear coordinates
+        if (metric_.block_is_quat[b] || metric_.block_weight[b] != 1.0) return false;
+        for (std::size_t k = block_begin_[b]; k < block_end_[b]; ++k)
+            if (metric_.kind[k] != CoordKind::Linear) return false;
+        return true;
+    };
+    const auto joint_block = [&](std::size_t b) {
+        if (metric_.block_is_quat[b] || metric_.block_weight[b] != 1.0) return false;
+        for (std::size_t k = block_begin_[b]; k < block_end_[b]; ++k) joints_wrap_ = joints_wrap_ || wrapped_[k];
+        joints_begin_ = block_begin_[b];
+        return true;
+    };
+    bool contiguous = true;  // blocks are runs in order (metric_for always makes them so)
+    for (std::size_t k = 1; k < stride_; ++k) contiguous = contiguous && metric_.block[k] >= metric_.block[k - 1];
+    layout_ = Layout::Generic;
+    joints_begin_ = static_cast<std::uint32_t>(stride_);
+    if (contiguous && blocks >= 1) {
+        const bool se2_rot = blocks >= 2 && !metric_.block_is_quat[1] && size_of(1) == 1 && wrapped_[block_begin_[1]];
+        const bool se3_rot = blocks >= 2 && metric_.block_is_quat[1] && size_of(1) == 4;
+        if (blocks == 1 && joint_block(0)) {
+            layout_ = Layout::Joints;
+        } else if (plain(0) && (size_of(0) == 2 || size_of(0) == 3) && (se2_rot || se3_rot) &&
+                   (size_of(0) == 2) == se2_rot) {
+            if (blocks == 2 || (blocks == 3 && joint_block(2))) layout_ = se2_rot ? Layout::SE2 : Layout::SE3;
+        } else if (plain(0) && (size_of(0) == 2 || size_of(0) == 3)) {
+            if (blocks == 1 || (blocks == 2 && joint_block(1))) layout_ = size_of(0) == 2 ? Layout::R2 : Layout::R3;
+        }
+        if (layout_ == Layout::Generic) joints_wrap_ = false;
+    }
+}
+
+void NearestIndex::reserve(std::size_t nodes) {
+    // Leaves average about 70% full and a binary tree has as many inner nodes as leaves.
+    const std::size_t leaves = nodes * 10 / (7 * kBucket) + 1;
+    nodes_.reserve(2 * leaves);
+    boxes_.reserve(4 * leaves * stride_);
+    bucket_ids_.reserve(leaves * kBucket);
+    erased_bits_.reserve(nodes / 64 + 1);
+}
+
+void NearestIndex::clear() {
+    nodes_.clear();
+    boxes_.clear();
+    bucket_ids_.clear();
+    free_nodes_.clear();
+    free_buckets_.clear();
+    erased_bits_.clear();
+    root_ = kNone;
+    inserted_ = erased_ = 0;
+}
+
+std::size_t NearestIndex::memory_bytes() const {
+    return sizeof(*this) + nodes_.capacity() * sizeof(Node) + boxes_.capacity() * sizeof(float) +
+           (bucket_ids_.capacity() + free_nodes_.capacity() + free_buckets_.capacity() +
+            scratch_ids_.capacity() + block_begin_.capacity() + block_end_.capacity()) * sizeof(std::uint32_t) +
+           erased_bits_.capacity() * sizeof(std::uint64_t) +
+           wrapped_.capacity() + metric_.kind.capacity() + metric_.block.capacity() + metric_.block_is_quat.capacity() +
+           (metric_.block_weight.capacity() + metric_.lower.capacity() + metric_.upper.capacity()) * sizeof(double);
+}
+
+double NearestIndex::coord(const double* pts, std::uint32_t id, std::size_t k) const {
+    const double v = pts[static_cast<std::size_t>(id) * stride_ + k];
+    return wrapped_[k] ? wrap_angle(v) : v;
+}
+
+std::uint32_t NearestIndex::new_node() {
+    if (!free_nodes_.empty()) {
+        const std::uint32_t n = free_nodes_.back();
+        free_nodes_.pop_back();
+        return n;
+    }
+    nodes_.emplace_back();
+    boxes_.resize(boxes_.size() + 2 * stride_);
+    return static_cast<std::uint32_t>(nodes_.size() - 1);
+}
+
+std::uint32_t NearestIndex::new_bucket() {
+    if (!free_buckets_.empty()) {
+        const std::uint32_t b = free_buckets_.back();
+        free_buckets_.pop_back();
+        return b;
+    }
+    bucket_ids_.resize(bucket_ids_.size() + kBucket);
+    return static_cast<std::uint32_t>(bucket_ids_.size() / kBucket - 1);
+}
+
+// The box of a non-empty set of ids. A wrapped coordinate gets the shorter of [min, max] and the
+// arc across the seam from the smallest non-negative angle to the largest negative one.
+void NearestIndex::set_box(std::uint32_t node, const std::uint32_t* first, const std::uint32_t* last) {
+    assert(first != last);
+    const double* pts = points_->data();
+    float* lo = box(node);
+    float* hi = lo + stride_;
+    for (std::size_t k = 0; k < stride_; ++k) {
+        double mn = kInf, mx = -kInf, min_pos = kInf, max_neg = -kInf;
+        for (const std::uint32_t* p = first; p != last; ++p) {
+            const double v = coord(pts, *p, k);
+            mn = std::min(mn, v);
+            mx = std::max(mx, v);
+            if (v >= 0) min_pos = std::min(min_pos, v);
+            else max_neg = std::max(max_neg, v);
+        }
+        lo[k] = round_down(mn);
+        hi[k] = round_up(mx);
+        // The margin keeps lo > hi unambiguous after rounding.
+        if (wrapped_[k] && min_pos < kInf && max_neg > -kInf && max_neg - min_pos + kTwoPi < mx - mn - 1e-4) {
+            lo[k] = round_down(min_pos);
+            hi[k] = round_up(max_neg);
+        }
+    }
+}
+
+void NearestIndex::grow_box(std::uint32_t node, std::uint32_t id) {
+    const double* pts = points_->data();
+    float* lo = box(node);
+    float* hi = lo + stride_;
+    for (std::size_t k = 0; k < stride_; ++k) {
+        const double v = coord(pts, id, k);
+        if (!wrapped_[k]) {
+            if (v < lo[k]) lo[k] = round_down(v);
+            if (v > hi[k]) hi[k] = round_up(v);
+            continue;
+        }
+        const double l = lo[k], h = hi[k];
+        if (l <= h ? (v >= l && v <= h) : (v >= l || v <= h)) continue;
+        // Extend the arc the shorter way; close it when the gap left would be tiny, so that
+        // rounding never makes the arc wrap past itself.
+        double fwd = v - h, back = l - v;
+        if (fwd < 0) fwd += kTwoPi;
+        if (back < 0) back += kTwoPi;
+        if (fwd + back < 1e-4) {
+            lo[k] = round_down(-kPi);
+            hi[k] = round_up(kPi);
+        } else if (fwd <= back) {
+            hi[k] = round_up(v);
+        } else {
+            lo[k] = round_down(v);
+        }
+    }
+}
+
+// A balanced subtree over [first, last): split at the median of the widest weighted coordinate
+// of its box until buckets fit. Both halves of a split get at least kBucket / 2 ids. Ids equal to
+// the split value may land on either side.
+std::uint32_t NearestIndex::build(std::uint32_t* first, std::uint32_t* last) {
+    const std::size_t n = static_cast<std::size_t>(last - first);
+    const std::uint32_t idx = new_node();
+    set_box(idx, first, last);
+    if (n <= kBucket) {
+        const std::uint32_t b = new_bucket();
+        std::copy(first, last, bucket_ids_.begin() + static_cast<std::ptrdiff_t>(b) * kBucket);
+        Node& leaf = nodes_[idx];
+        leaf = Node{};
+        leaf.dim = kLeaf;
+        leaf.child[0] = b;
+        leaf.count = static_cast<std::uint32_t>(n);
+        return idx;
+    }
+    const double* pts = points_->data();
+    const float* lo = box(idx);
+    const float* hi = lo + stride_;
+    std::size_t best_k = 0;
+    double best_spread = -1;
+    for (std::size_t k = 0; k < stride_; ++k) {
+        double w = static_cast<double>(hi[k]) - lo[k];
+        if (w < 0) w += kTwoPi;  // an arc across the seam
+        const double spread = w * metric_.block_weight[metric_.block[k]];
+        if (spread > best_spread) {
+            best_spread = spread;
+            best_k = k;
+        }
+    }
+    std::uint32_t* mid = first + n / 2;
+    std::nth_element(first, mid, last, [&](std::uint32_t a, std::uint32_t b) {
+        return coord(pts, a, best_k) < coord(pts, b, best_k);
+    });
+    {
+        Node& node = nodes_[idx];
+        node = Node{};
+        node.split = coord(pts, *mid, best_k);
+        node.dim = static_cast<std::uint16_t>(best_k);
+        node.count = static_cast<std::uint32_t>(n);
+    }
+    const std::uint32_t left = build(first, mid);
+    const std::uint32_t right = build(mid, last);
+    nodes_[idx].child[0] = left;
+    nodes_[idx].child[1] = right;
+    return idx;
+}
+
+// Replaces the subtree at path[at] by a balanced one over its ids (plus `extra_id` if given).
+void NearestIndex::rebuild(const std::uint32_t* path, std::size_t at, std::uint32_t extra_id) {
+    const std::uint32_t sub = path[at];
+    scratch_ids_.clear();
+    std::array<std::uint32_t, kMaxDepth + 2> stack;
+    std::size_t sp = 0;
+    stack[sp++] = sub;
+    while (sp > 0) {
+        const std::uint32_t i = stack[--sp];
+        const Node& n = nodes_[i];
+        if (n.dim == kLeaf) {
+            const auto begin = bucket_ids_.begin() + static_cast<std::ptrdiff_t>(n.child[0]) * kBucket;
+            scratch_ids_.insert(scratch_ids_.end(), begin, begin + n.count);
+            free_buckets_.push_back(n.child[0]);
+        } else {
+            assert(sp + 2 <= stack.size());
+            stack[sp++] = n.child[0];
+            stack[sp++] = n.child[1];
+        }
+        free_nodes_.push_back(i);
+    }
+    if (extra_id != kNone) scratch_ids_.push_back(extra_id);
+
+    const std::uint32_t fresh = build(scratch_ids_.data(), scratch_ids_.data() + scratch_ids_.size());
+    if (at == 0) {
+        root_ = fresh;
+    } else {
+        Node& parent = nodes_[path[at - 1]];
+        parent.child[parent.child[0] == sub ? 0 : 1] = fresh;
+    }
+}
+
+void NearestIndex::insert(std::uint32_t id) {
+    assert(id == inserted_);
+    assert(points_->size() >= (static_cast<std::size_t>(id) + 1) * stride_);
+    if (erased_bits_.size() * 64 <= id) erased_bits_.push_back(0);
+    ++inserted_;
+    if (root_ == kNone) {
+        std::array<std::uint32_t, 1> one = {id};
+        root_ = build(one.data(), one.data() + 1);
+        return;
+    }
+
+    const double* pts = points_->data();
+    std::array<std::uint32_t, kMaxDepth + 1> path;
+    std::size_t depth = 0;
+    std::uint32_t node = root_;
+    while (nodes_[node].dim != kLeaf) {
+        assert(depth < kMaxDepth);
+        path[depth++] = node;
+        grow_box(node, id);
+        Node& n = nodes_[node];
+        ++n.count;
+        const double x = coord(pts, id, n.dim);
+        int side;
+        if (x < n.split) side = 0;
+        else if (x > n.split) side = 1;
+        else side = nodes_[n.child[0]].count <= nodes_[n.child[1]].count ? 0 : 1;
+        node = n.child[side];
+    }
+    path[depth] = node;
+    Node& leaf = nodes_[node];
+    if (leaf.count < kBucket) {
+        bucket_ids_[static_cast<std::size_t>(leaf.child[0]) * kBucket + leaf.count] = id;
+        ++leaf.count;
+        grow_box(node, id);
+    } else {
+        rebuild(path.data(), depth, id);
+    }
+
+    // Scapegoat: rebuild the highest ancestor where one child holds more than 3/4 of the ids.
+    // Small subtrees are exempt; their leaves hold at least kBucket / 2 ids each, which bounds
+    // their depth, and rebuilding them would cost more than it saves.
+    for (std::size_t i = 0; i < depth; ++i) {
+        const Node& n = nodes_[path[i]];
+        if (n.count < 4 * kBucket) break;
+        const std::uint32_t heavy = std::max(nodes_[n.child[0]].count, nodes_[n.child[1]].count);
+        if (4ull * heavy > 3ull * n.count) {
+            rebuild(path.data(), i, kNone);
+            break;
+        }
+    }
+}
+
+void NearestIndex::erase(std::uint32_t id) {
+    assert(id < inserted_);
+    std::uint64_t& word = erased_bits_[id >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (id & 63);
+    if (word & bit) return;
+    word |= bit;
+    ++erased_;
+}
+
+std::size_t NearestIndex::depth() const {
+    if (root_ == kNone) return 0;
+    std::array<std::pair<std::uint32_t, std::uint32_t>, 2 * kMaxDepth + 2> stack;
+    std::size_t sp = 0, deepest = 0;
+    stack[sp++] = {root_, 1};
+    while (sp > 0) {
+        const auto [i, d] = stack[--sp];
+        deepest = std::max<std::size_t>(deepest, d);
+        const Node& n = nodes_[i];
+        if (n.dim == kLeaf) continue;
+        assert(sp + 2 <= stack.size());
+        stack[sp++] = {n.child[0], d + 1};
+        stack[sp++] = {n.child[1], d + 1};
+    }
+    return deepest;
+}
+
+namespace {
+
+// Adapters so that search() calls both kernel kinds alike.
+template <class K>
+struct Specialised {
+    Shape shape;
+    double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
+        return K::box_bound(shape, lo, hi, q, qx);
+    }
+    double distance(const double* q, const double* p, double limit, double limit2) const {
+        return K::distance(shape, q, p, limit, limit2);
+    }
+};
+
+struct Generic {
+    GenericKernel k;
+    double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
+        return k.box_bound(lo, hi, q, qx);
+    }
+    double distance(const double* q, const double* p, double limit, double) const { return k.distance(q, p, limit); }
+};
+
+}  // namespace
+
+// Depth first, the child with the smaller box bound first; a subtree is skipped when its box
+// bound exceeds the best distance so far (plus the margin).
+template <class K>
+std::int64_t NearestIndex::search(const K& kernel, const double* q) const {
+    const double* pts = points_->data();
+    const std::size_t n = stride_;
+    std::array<double, kMaxStride> qx;
+    for (std::size_t k = 0; k < n; ++k) qx[k] = wrapped_[k] ? wrap_angle(q[k]) : q[k];
+    const float* boxes = boxes_.data();
+    const auto bound_of = [&](std::uint32_t node) {
+        const float* lo = boxes + static_cast<std::size_t>(node) * 2 * n;
+        return kernel.box_bound(lo, lo + n, q, qx.data());
+    };
+
+    struct Pending {
+        std::uint32_t node;
+        double bound;
+    };
+    std::array<Pending, kMaxDepth + 1> stack;
+    std::size_t sp = 0;
+    double best = kInf, limit = kInf, limit2 = kInf;
+    std::int64_t best_id = -1;
+    std::uint32_t node = root_;
+    for (;;) {
+        bool pruned = false;
+        while (nodes_[node].dim != kLeaf) {
+            const Node& nd = nodes_[node];
+            const double b0 = bound_of(nd.child[0]), b1 = bound_of(nd.child[1]);
+            const int near = b0 <= b1 ? 0 : 1;
+            const double bn = near == 0 ? b0 : b1, bf = near == 0 ? b1 : b0;
+            if (bn > limit) {
+                pruned = true;
+                break;
+            }
+            if (bf <= limit) {
+                assert(sp < stack.size());
+                stack[sp++] = Pending{nd.child[1 - near], bf};
+            }
+            node = nd.child[near];
+        }
+        if (!pruned) {
+            const Node& leaf = nodes_[node];
+            const std::uint32_t* ids = bucket_ids_.data() + static_cast<std::size_t>(leaf.child[0]) * kBucket;
+            for (std::uint32_t i = 0; i < leaf.count; ++i) {
+                const double* p = pts + static_cast<std::size_t>(ids[i]) * n;
+                __builtin_prefetch(p);
+                __builtin_prefetch(p + n - 1);
+            }
+            for (std::uint32_t i = 0; i < leaf.count; ++i) {
+                const std::uint32_t id = ids[i];
+                if (is_erased(id)) continue;
+                const double d = kernel.distance(q, pts + static_cast<std::size_t>(id) * n, limit, limit2);
+                if (d < best || (d == best && id < best_id)) {
+                    best = d;
+                    best_id = id;
+                    limit = best + best * 1e-12 + slack_abs_;
+                    limit2 = limit * limit;
+                }
+            }
+        }
+        // Resume at the most recent far child that may still hold something nearer.
+        for (;;) {
+            if (sp == 0) return best_id;
+            const Pending& e = stack[--sp];
+            if (e.bound > limit) continue;
+            node = e.node;
+            break;
+        }
+    }
+}
+
+std::int64_t NearestIndex::nearest(const double* q) const {
+    if (root_ == kNone || size() == 0) return -1;
+    Shape s{stride_, joints_begin_, joints_begin_ < stride_, 0, wrapped_.data()};
+    if (layout_ == Layout::SE2 || layout_ == Layout::SE3) s.w_rot = metric_.block_weight[1];
+    switch (layout_) {
+        case Layout::Joints:
+            return joints_wrap_ ? search(Specialised<Kernel<0, 0, true>>{s}, q) : search(Specialised<Kernel<0, 0, false>>{s}, q);
+        case Layout::R2:
+            return joints_wrap_ ? search(Specialised<Kernel<2, 0, true>>{s}, q) : search(Specialised<Kernel<2, 0, false>>{s}, q);
+        case Layout::R3:
+            return joints_wrap_ ? search(Specialised<Kernel<3, 0, true>>{s}, q) : search(Specialised<Kernel<3, 0, false>>{s}, q);
+        case Layout::SE2:
+            return joints_wrap_ ? search(Specialised<Kernel<2, 1, true>>{s}, q) : search(Specialised<Kernel<2, 1, false>>{s}, q);
+        case Layout::SE3:
+            return joints_wrap_ ? search(Specialised<Kernel<3, 2, true>>{s}, q) : search(Specialised<Kernel<3, 2, false>>{s}, q);
+        case Layout::Generic: break;
+    }
+    return search(Generic{GenericKernel{&metric_, block_begin_.data(), block_end_.data(), block_begin_.size()}}, q);
+}
+
+std::int64_t nearest_brute_force(const Metric& metric, const std::vector<double>& points, std::size_t count,
+                                 const double* q) {
+    const std::size_t n = metric.stride();
+    assert(points.size() >= count * n);
+    std::int64_t best_id = -1;
+    double best = kInf;
+    for (std::size_t i = 0; i < count; ++i) {
+        const double d = distance(metric, q, points.data() + i * n);
+        if (d < best) {
+            best = d;
+            best_id = static_cast<std::int64_t>(i);
+        }
+    }
+    return best_id;
+}
+
+}  // namespace qs

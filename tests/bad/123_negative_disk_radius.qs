@@ -1,0 +1,24 @@
+# bad: a negative disk radius
+world plane {
+  bounds (-3, -3) (3, 3)
+  disk post { at (0, 0) radius -0.1 }
+}
+robot snake {
+  base planar {
+    body disk 0.1
+    next 0.1
+  }
+  link l1 {
+    joint revolute (-90 deg, 90 deg)
+    body capsule 0.4 radius 0.04
+  }
+}
+quotients snake {
+  R2 = position disk 0.1
+  SE2 = keep 0 links
+}
+problem {
+  start (-2, 0, 0, 0)
+  goal (2, 0, 0, 0)
+  sequence R2 SE2 snake
+}

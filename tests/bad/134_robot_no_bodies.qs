@@ -1,0 +1,21 @@
+# bad: a robot without any body
+world plane {
+  bounds (-3, -3) (3, 3)
+  box wall { at (0, 0) size (0.2, 1) }
+}
+robot snake {
+  base planar {
+    next 0.1
+  }
+  link l1 {
+    joint revolute (-90 deg, 90 deg)
+  }
+}
+quotients snake {
+  SE2 = keep 0 links
+}
+problem {
+  start (-2, 0, 0, 0)
+  goal (2, 0, 0, 0)
+  sequence SE2 snake
+}

@@ -1,0 +1,3 @@
+# bad: a file of comments
+# nothing here
+# at all

@@ -1,0 +1,22 @@
+# golden: quotient disk off centre
+world plane {
+  bounds (-3, -3) (3, 3)
+  box wall { at (0, 0) size (0.2, 1) }
+}
+robot snake {
+  base planar {
+    body disk 0.1 at (0.3, 0)
+    next 0.1
+  }
+  link l1 {
+    joint revolute (-90 deg, 90 deg)
+    body capsule 0.4 radius 0.04
+  }
+}
+quotients snake {
+  R2 = position disk 0.05
+}
+problem {
+  start (-2, 0, 0, 0)
+  goal (2, 0, 0, 0)
+}

@@ -1,0 +1,17 @@
+# golden: robot too many links
+world plane {
+  bounds (-3, -3) (3, 3)
+  box wall { at (0, 0) size (0.2, 1) }
+}
+robot arm {
+  base fixed { at (0, 0) }
+  repeat 5000 link l {
+    joint revolute (-170 deg, 170 deg)
+    body capsule 0.3 radius 0.04
+    next 0.3
+  }
+}
+problem {
+  start (0, 0, 0, 0, 0, 0, 0, 0)
+  goal (1, 0, 0, 0, 0, 0, 0, 0)
+}

@@ -1,0 +1,22 @@
+# golden: world loop duplicate names
+world plane {
+  bounds (-3, -3) (3, 3)
+  for i in 0 .. 3 {
+    disk post { at (i, 0) radius 0.1 }
+  }
+  disk post_1 { at (0, 2) radius 0.1 }
+}
+robot snake {
+  base planar {
+    body disk 0.1
+    next 0.1
+  }
+  link l1 {
+    joint revolute (-90 deg, 90 deg)
+    body capsule 0.4 radius 0.04
+  }
+}
+problem {
+  start (-2, 0, 0, 0)
+  goal (2, 0, 0, 0)
+}

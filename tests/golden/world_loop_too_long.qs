@@ -1,0 +1,21 @@
+# golden: world loop too long
+world plane {
+  bounds (-3, -3) (3, 3)
+  for i in 0 .. 5000000 {
+    disk post { at (0, 0) radius 0.01 }
+  }
+}
+robot snake {
+  base planar {
+    body disk 0.1
+    next 0.1
+  }
+  link l1 {
+    joint revolute (-90 deg, 90 deg)
+    body capsule 0.4 radius 0.04
+  }
+}
+problem {
+  start (-2, 0, 0, 0)
+  goal (2, 0, 0, 0)
+}

@@ -1,0 +1,607 @@
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "engine/broadphase.hpp"
+#include "engine/collision.hpp"
+#include "engine/fcl_checker.hpp"
+#include "engine/kinematics.hpp"
+#include "engine/narrowphase.hpp"
+#include "tests/support/toy_models.hpp"
+
+using namespace qs;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+np::Shape sphere(Vec3 c, double r) {
+    Pose p;
+    p.pos = c;
+    return np::make_shape(ShapeKind::Sphere, p, {}, r);
+}
+
+// A capsule from a to b.
+np::Shape capsule(Vec3 a, Vec3 b, double r) {
+    np::Shape s;
+    s.kind = ShapeKind::Capsule;
+    s.a = a;
+    s.b = b;
+    s.radius = r;
+    s.pose.pos = 0.5 * (a + b);
+    return s;
+}
+
+np::Shape box(Vec3 c, Vec3 half, const Mat3& rot = {}) {
+    Pose p;
+    p.pos = c;
+    p.rot = rot;
+    return np::make_shape(ShapeKind::Box, p, half, 0);
+}
+
+bool both_ways(const np::Shape& a, const np::Shape& b) {
+    const bool x = np::overlap(a, b), y = np::overlap(b, a);
+    CHECK(x == y);
+    return x;
+}
+
+Mat3 random_rotation(std::mt19937_64& rng) {
+    std::normal_distribution<double> n;
+    Quat q{n(rng), n(rng), n(rng), n(rng)};
+    const double l = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    return to_matrix({q.x / l, q.y / l, q.z / l, q.w / l});
+}
+
+// Reference: minimise the convex squared distance along the segment by golden-section search.
+double segment_box_reference(Vec3 a, Vec3 b, const Pose& box_pose, Vec3 h) {
+    const auto f = [&](double t) { return np::point_box_sq(a + t * (b - a), box_pose, h); };
+    double lo = 0, hi = 1;
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    for (int i = 0; i < 200; ++i) {
+        const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+        if (f(m1) < f(m2)) hi = m2;
+        else lo = m1;
+    }
+    return std::min({f(0), f(1), f(0.5 * (lo + hi))});
+}
+
+}  // namespace
+
+TEST_CASE("sphere-sphere: touching, separated, penetrating") {
+    CHECK(both_ways(sphere({0, 0, 0}, 1), sphere({3, 0, 0}, 2)));
+    CHECK_FALSE(both_ways(sphere({0, 0, 0}, 1), sphere({3.000001, 0, 0}, 2)));
+    CHECK(both_ways(sphere({0, 0, 0}, 1), sphere({0.5, 0.5, 0}, 0.1)));
+    CHECK(both_ways(sphere({0, 0, 0}, 0), sphere({0, 0, 0}, 0)));
+}
+
+TEST_CASE("sphere-capsule: side, cap, degenerate capsule") {
+    const np::Shape c = capsule({-1, 0, 0}, {1, 0, 0}, 0.5);
+    CHECK(both_ways(c, sphere({0, 1.5, 0}, 1)));
+    CHECK_FALSE(both_ways(c, sphere({0, 1.5 + 1e-9, 0}, 1)));
+    CHECK(both_ways(c, sphere({2, 0, 0}, 0.5)));
+    CHECK_FALSE(both_ways(c, sphere({2 + 1e-9, 0, 0}, 0.5)));
+    CHECK(both_ways(c, sphere({0.3, 0.1, 0}, 0.01)));
+    const np::Shape point = capsule({1, 1, 1}, {1, 1, 1}, 0.5);
+    CHECK(both_ways(point, sphere({1, 4, 5}, 4.5)));
+    CHECK_FALSE(both_ways(point, sphere({1, 4, 5}, 4.49)));
+}
+
+TEST_CASE("sphere-box: faces, corners, inside") {
+    const np::Shape b = box({0, 0, 0}, {1, 1, 1});
+    CHECK(both_ways(b, sphere({2, 0, 0}, 1)));
+    CHECK_FALSE(both_ways(b, sphere({2 + 1e-9, 0, 0}, 1)));
+    CHECK(both_ways(b, sphere({4, 5, 0}, 5)));      // corner edge (1,1,z): a 3-4-5 triangle
+    CHECK_FALSE(both_ways(b, sphere({4, 5, 0}, 4.999999)));
+    CHECK(both_ways(b, sphere({0.2, 0.3, -0.4}, 0)));  // a point inside
+    const np::Shape r = box({0, 0, 0}, {1, 2, 0.5}, rot_z(kPi / 2));
+    CHECK(both_ways(r, sphere({2.5, 0, 0}, 0.5 + 1e-12)));
+    CHECK_FALSE(both_ways(r, sphere({2.5, 0, 0}, 0.49)));
+}
+
+TEST_CASE("capsule-capsule: crossing, parallel, collinear, degenerate, radius 0") {
+    CHECK(both_ways(capsule({-1, 0, 0}, {1, 0, 0}, 0.5), capsule({0, -1, 1}, {0, 1, 1}, 0.5)));
+    CHECK_FALSE(both_ways(capsule({-1, 0, 0}, {1, 0, 0}, 0.5), capsule({0, -1, 1}, {0, 1, 1}, 0.499)));
+    // Parallel, overlapping in projection.
+    CHECK(both_ways(capsule({0, 0, 0}, {2, 0, 0}, 0.5), capsule({1, 1, 0}, {3, 1, 0}, 0.5)));
+    CHECK_FALSE(both_ways(capsule({0, 0, 0}, {2, 0, 0}, 0.5), capsule({1, 1 + 1e-9, 0}, {3, 1 + 1e-9, 0}, 0.5)));
+    // Parallel, end to end diagonally: distance between (2,0) and (5,4) is 5.
+    CHECK(both_ways(capsule({0, 0, 0}, {2, 0, 0}, 2), capsule({5, 4, 0}, {9, 4, 0}, 3)));
+    CHECK_FALSE(both_ways(capsule({0, 0, 0}, {2, 0, 0}, 2), capsule({5, 4, 0}, {9, 4, 0}, 2.999)));
+    // Collinear with a gap of 1; reversed direction.
+    CHECK(both_ways(capsule({0, 0, 0}, {1, 0, 0}, 0.5), capsule({3, 0, 0}, {2, 0, 0}, 0.5)));
+    CHECK_FALSE(both_ways(capsule({0, 0, 0}, {1, 0, 0}, 0.5), capsule({3, 0, 0}, {2, 0, 0}, 0.49)));
+    // Segments of radius 0 that cross, and that miss.
+    CHECK(both_ways(capsule({-1, 0, 0}, {1, 0, 0}, 0), capsule({0, -1, 0}, {0, 1, 0}, 0)));
+    CHECK(both_ways(capsule({-1, -1, 0}, {1, 1, 0}, 0), capsule({-1, 1, 0}, {1, -1, 0}, 0)));
+    CHECK_FALSE(both_ways(capsule({-1, 0, 0}, {1, 0, 0}, 0), capsule({0, -1, 1e-9}, {0, 1, 1e-9}, 0)));
+    // T junction: one segment ends on the other.
+    CHECK(both_ways(capsule({-1, 0, 0}, {1, 0, 0}, 0), capsule({0, 0, 0}, {0, 1, 0}, 0)));
+    // Both degenerate.
+    CHECK(both_ways(capsule({0, 0, 0}, {0, 0, 0}, 1), capsule({0, 0, 2}, {0, 0, 2}, 1)));
+    CHECK_FALSE(both_ways(capsule({0, 0, 0}, {0, 0, 0}, 1), capsule({0, 0, 2}, {0, 0, 2}, 0.999)));
+    // Nearly parallel, tilted by 1e-12: distance 1 at the near end.
+    CHECK(both_ways(capsule({0, 0, 0}, {10, 0, 0}, 0.5), capsule({0, 1, 0}, {10, 1 + 1e-12, 0}, 0.5)));
+    CHECK_FALSE(both_ways(capsule({0, 0, 0}, {10, 0, 0}, 0.5), capsule({0, 1 + 1e-9, 0}, {10, 1 + 2e-9, 0}, 0.5)));
+}
+
+TEST_CASE("segment-segment distance matches a fine search on random pairs") {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int k = 0; k < 2000; ++k) {
+        const Vec3 a0{u(rng), u(rng), u(rng)}, a1{u(rng), u(rng), u(rng)};
+        Vec3 b0{u(rng), u(rng), u(rng)}, b1{u(rng), u(rng), u(rng)};
+        if (k % 4 == 0) b1 = b0 + 0.7 * (a1 - a0);  // parallel pairs
+        const double d = np::segment_segment_sq(a0, a1, b0, b1);
+        // For each s the best t is a point-segment distance, convex in s: golden search.
+        const auto f = [&](double s) { return np::point_segment_sq(a0 + s * (a1 - a0), b0, b1); };
+        double lo = 0, hi = 1;
+        const double g = (std::sqrt(5.0) - 1) / 2;
+        for (int i = 0; i < 200; ++i) {
+            const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+            if (f(m1) < f(m2)) hi = m2;
+            else lo = m1;
+        }
+        const double ref = std::min({f(0), f(1), f(0.5 * (lo + hi))});
+        CHECK(d <= ref + 1e-12);
+        CHECK(d >= ref - 1e-9);
+    }
+}
+
+TEST_CASE("capsule-box: edges, corners, faces, inside, radius 0") {
+    const np::Shape b = box({0, 0, 0}, {1, 1, 1});
+    CHECK(both_ways(b, capsule({-3, 2, 0}, {3, 2, 0}, 1)));
+    CHECK_FALSE(both_ways(b, capsule({-3, 2, 0}, {3, 2, 0}, 0.999999)));
+    // Passes over the box's vertical edge (1,1,z) at height 2: distance 1 to the top face corner.
+    CHECK(both_ways(b, capsule({2, 0, 2}, {0, 2, 2}, 1)));
+    CHECK_FALSE(both_ways(b, capsule({2, 0, 2}, {0, 2, 2}, 0.999)));
+    // Skew past an edge: the closest point is interior to the segment and to the edge.
+    CHECK(both_ways(b, capsule({4, -1, 0}, {-1, 4, 0}, std::sqrt(0.5) * 1.0000001)));
+    CHECK_FALSE(both_ways(b, capsule({4, -1, 0}, {-1, 4, 0}, std::sqrt(0.5) * 0.9999999)));
+    // Radius-0 segment lying on a face, through the box, and wholly inside.
+    CHECK(both_ways(b, capsule({1, -5, 0}, {1, 5, 0}, 0)));
+    CHECK_FALSE(both_ways(b, capsule({1 + 1e-12, -5, 0}, {1 + 1e-12, 5, 0}, 0)));
+    CHECK(both_ways(b, capsule({-5, 0.3, 0.2}, {5, 0.3, 0.2}, 0)));
+    CHECK(both_ways(b, capsule({-0.5, 0.3, 0.2}, {0.5, 0.1, 0.2}, 0)));
+    // Degenerate capsule (a sphere) near a corner.
+    CHECK(both_ways(b, capsule({2, 2, 2}, {2, 2, 2}, std::sqrt(3.0) + 1e-12)));
+    CHECK_FALSE(both_ways(b, capsule({2, 2, 2}, {2, 2, 2}, std::sqrt(3.0) - 1e-9)));
+    // A rotated box.
+    const np::Shape r = box({1, 1, 0}, {2, 0.5, 0.5}, rot_z(kPi / 4));
+    CHECK(both_ways(r, capsule({1, 1, -3}, {1, 1, 3}, 0)));
+    // Just outside and just inside the face whose normal is the box's local -y.
+    const double off = 0.5 * std::sqrt(0.5);
+    CHECK_FALSE(both_ways(r, capsule({1 + off + 1e-6, 1 - off - 1e-6, -3}, {1 + off + 1e-6, 1 - off - 1e-6, 3}, 0)));
+    CHECK(both_ways(r, capsule({1 + off - 1e-6, 1 - off + 1e-6, -3}, {1 + off - 1e-6, 1 - off + 1e-6, 3}, 0)));
+}
+
+TEST_CASE("segment-box distance matches a fine search on random pairs") {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-2, 2), h(0.05, 1);
+    for (int k = 0; k < 3000; ++k) {
+        Pose p;
+        p.pos = {u(rng), u(rng), u(rng)};
+        p.rot = random_rotation(rng);
+        const Vec3 half{h(rng), h(rng), h(rng)};
+        const Vec3 a{u(rng), u(rng), u(rng)};
+        Vec3 b{u(rng), u(rng), u(rng)};
+        if (k % 5 == 0) b = a;
+        const double d = np::segment_box_sq(a, b, p, half);
+        const double ref = segment_box_reference(a, b, p, half);
+        CHECK(d <= ref + 1e-12);
+        CHECK(d >= ref - 1e-9);
+    }
+}
+
+TEST_CASE("capsule-box and sphere-box verdicts (with their sphere shortcuts) follow the exact distance") {
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> u(-2, 2), h(0.05, 1), r(0, 0.6);
+    int hits = 0, misses = 0;
+    for (int k = 0; k < 50000; ++k) {
+        const np::Shape b = box({u(rng), u(rng), u(rng)}, {h(rng), h(rng), h(rng)}, random_rotation(rng));
+        const Vec3 a{u(rng), u(rng), u(rng)};
+        const Vec3 e = k % 3 == 0 ? a : Vec3{u(rng), u(rng), u(rng)};
+        const double radius = k % 7 == 0 ? 0.0 : r(rng);
+        const np::Shape c = capsule(a, e, radius);
+        const double d = std::sqrt(np::segment_box_sq(a, e, b.pose, b.half));
+        if (std::fabs(d - radius) < 1e-9) continue;
+        const bool want = d < radius;
+        CHECK(both_ways(b, c) == want);
+        (want ? hits : misses)++;
+    }
+    CHECK(hits > 5000);
+    CHECK(misses > 5000);
+}
+
+TEST_CASE("box-box: face, edge and corner contact; rotated; nested") {
+    const np::Shape a = box({0, 0, 0}, {1, 1, 1});
+    CHECK(both_ways(a, box({2, 0, 0}, {1, 1, 1})));
+    CHECK_FALSE(both_ways(a, box({2 + 1e-6, 0, 0}, {1, 1, 1})));
+    CHECK(both_ways(a, box({2, 2, 2}, {1, 1, 1})));  // corner to corner
+    CHECK_FALSE(both_ways(a, box({2, 2, 2 + 1e-6}, {1, 1, 1})));
+    CHECK(both_ways(a, box({0.1, 0.2, 0.3}, {0.1, 0.1, 0.1})));  // nested
+    // A cube turned 45 degrees about z: its vertical edge reaches sqrt(2) from its centre.
+    const double s2 = std::sqrt(2.0);
+    CHECK(both_ways(a, box({1 + s2 - 1e-6, 0, 0}, {1, 1, 1}, rot_z(kPi / 4))));
+    CHECK_FALSE(both_ways(a, box({1 + s2 + 1e-6, 0, 0}, {1, 1, 1}, rot_z(kPi / 4))));
+    // Edge against edge, separated only by a cross-product axis: a cube turned about x by 45
+    // degrees (edge along x at the bottom) over a cube turned about y (edge along y at the top).
+    const np::Shape e1 = box({0, 0, 0}, {1, 1, 1}, axis_angle({0, 1, 0}, kPi / 4));
+    const double gap = 2 * s2;
+    CHECK(both_ways(e1, box({0, 0, gap - 1e-6}, {1, 1, 1}, axis_angle({1, 0, 0}, kPi / 4))));
+    CHECK_FALSE(both_ways(e1, box({0, 0, gap + 1e-6}, {1, 1, 1}, axis_angle({1, 0, 0}, kPi / 4))));
+    // Exactly parallel boxes (the epsilon must not break face tests).
+    CHECK_FALSE(both_ways(box({0, 0, 0}, {1, 1, 1}, rot_z(0.3)), box({0, 0, 2.01}, {1, 1, 1}, rot_z(0.3))));
+}
+
+TEST_CASE("box-box agrees with an edge-based reference on random pairs") {
+    // Two convex polytopes meet iff an edge of one meets the other (or one holds the other,
+    // which is caught by its edges too once the inner box's edges lie inside).
+    std::mt19937_64 rng(13);
+    std::uniform_real_distribution<double> u(-1.5, 1.5), h(0.1, 1);
+    int hits = 0, misses = 0;
+    for (int k = 0; k < 20000; ++k) {
+        const np::Shape a = box({u(rng), u(rng), u(rng)}, {h(rng), h(rng), h(rng)}, random_rotation(rng));
+        const np::Shape b = box({u(rng), u(rng), u(rng)}, {h(rng), h(rng), h(rng)}, random_rotation(rng));
+        const auto edges_min = [](const np::Shape& x, const np::Shape& y) {
+            double m = INFINITY;
+            const double sx[2] = {-1, 1};
+            for (int axis = 0; axis < 3; ++axis)
+                for (double s1 : sx)
+                    for (double s2 : sx) {
+                        Vec3 p{0, 0, 0}, q{0, 0, 0};
+                        double* pp = &p.x;
+                        double* qq = &q.x;
+                        const double hh[3] = {x.half.x, x.half.y, x.half.z};
+                        const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
+                        pp[axis] = -hh[axis];
+                        qq[axis] = hh[axis];
+                        pp[o1] = qq[o1] = s1 * hh[o1];
+                        pp[o2] = qq[o2] = s2 * hh[o2];
+                        m = std::min(m, np::segment_box_sq(x.pose * p, x.pose * q, y.pose, y.half));
+                    }
+            return m;
+        };
+        const double d = std::min(edges_min(a, b), edges_min(b, a));
+        if (d > 1e-12 && d < 1e-6) continue;  // too close to contact to call
+        const bool ref = d <= 1e-12;
+        CHECK(np::box_box(a.pose, a.half, b.pose, b.half) == ref);
+        (ref ? hits : misses)++;
+    }
+    CHECK(hits > 1000);
+    CHECK(misses > 1000);
+}
+
+TEST_CASE("BVH query equals brute force over 5000 random obstacles") {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-10, 10), s(0.01, 0.5);
+    std::vector<Aabb> boxes(5000);
+    for (auto& b : boxes) {
+        const Vec3 c{u(rng), u(rng), u(rng)};
+        const Vec3 e{s(rng), s(rng), s(rng)};
+        b = {c - e, c + e};
+    }
+    const Bvh bvh(boxes);
+    std::vector<std::uint32_t> stack(bvh.stack_size());
+    CHECK(bvh.stack_size() < 40);
+    std::size_t total = 0;
+    for (int k = 0; k < 2000; ++k) {
+        const Vec3 c{u(rng), u(rng), u(rng)};
+        const Vec3 e{2 * s(rng), 2 * s(rng), 2 * s(rng)};
+        const Aabb q{c - e, c + e};
+        std::vector<std::uint32_t> got, want;
+        (void)bvh.any(q, stack.data(), [&](std::uint32_t i) {
+            got.push_back(i);
+            return false;
+        });
+        for (std::uint32_t i = 0; i < boxes.size(); ++i)
+            if (overlaps(boxes[i], q)) want.push_back(i);
+        std::sort(got.begin(), got.end());
+        CHECK(got == want);
+        total += want.size();
+        // Early exit: the first hit stops the query.
+        int calls = 0;
+        const bool any = bvh.any(q, stack.data(), [&](std::uint32_t) { return ++calls, true; });
+        CHECK(any == !want.empty());
+        CHECK(calls == (want.empty() ? 0 : 1));
+    }
+    CHECK(total > 100);
+}
+
+TEST_CASE("grid query equals brute force over 5000 random obstacles, planar and spatial") {
+    for (const bool planar : {false, true}) {
+        std::mt19937_64 rng(planar ? 17 : 19);
+        std::uniform_real_distribution<double> u(-10, 10), s(0.01, 0.5), big(0.5, 6);
+        std::vector<Aabb> boxes(5000);
+        for (std::size_t i = 0; i < boxes.size(); ++i) {
+            const Vec3 c{u(rng), u(rng), planar ? 0.0 : u(rng)};
+            // A few large boxes, which span many cells.
+            const double k = i % 100 == 0 ? big(rng) : s(rng);
+            const Vec3 e{k * s(rng) * 2, k * s(rng) * 2, planar ? 0.5 : k * s(rng) * 2};
+            boxes[i] = {c - e, c + e};
+        }
+        const Grid grid(boxes, planar);
+        CHECK(grid.cells() > 1000);
+        Grid::Scratch scratch = grid.make_scratch();
+        std::size_t total = 0;
+        for (int k = 0; k < 3000; ++k) {
+            // Queries inside, straddling and outside the obstacles' bounds.
+            const Vec3 c{1.3 * u(rng), 1.3 * u(rng), planar ? 0.0 : 1.3 * u(rng)};
+            const Vec3 e{2 * s(rng), 2 * s(rng), planar ? 0.1 : 2 * s(rng)};
+            const Aabb q{c - e, c + e};
+            std::vector<std::uint32_t> got, want;
+            (void)grid.any(q, scratch, [&](std::uint32_t i) {
+                got.push_back(i);
+                return false;
+            });
+            for (std::uint32_t i = 0; i < boxes.size(); ++i)
+                if (overlaps(boxes[i], q)) want.push_back(i);
+            std::sort(got.begin(), got.end());
+            CHECK(got == want);  // each item once
+            total += want.size();
+            int calls = 0;
+            CHECK(grid.any(q, scratch, [&](std::uint32_t) { return ++calls, true; }) == !want.empty());
+            CHECK(calls == (want.empty() ? 0 : 1));
+        }
+        CHECK(total > 1000);
+    }
+}
+
+namespace {
+
+// All-pairs reference for the native checker: every body against every obstacle and pair.
+bool brute_force_collides(const Model& m, std::size_t level, const double* q) {
+    const Level& l = m.levels[level];
+    std::vector<Pose> frames(m.chain.links() + 1), world(l.body_end - l.body_begin);
+    body_poses(m, l, q, frames.data(), world.data());
+    std::vector<np::Shape> body(m.bodies.size());
+    for (std::uint32_t i = l.body_begin; i < l.body_end; ++i)
+        body[i] = np::make_shape(m.bodies.kind[i], world[i - l.body_begin], m.bodies.half[i], m.bodies.radius[i]);
+    const Obstacles& o = m.obstacles;
+    for (std::uint32_t i = l.body_begin; i < l.body_end; ++i) {
+        for (std::size_t k = 0; k < o.box_pose.size(); ++k)
+            if (np::overlap(body[i], np::make_shape(ShapeKind::Box, o.box_pose[k], o.box_half[k], 0))) return true;
+        for (std::size_t k = 0; k < o.sphere_center.size(); ++k)
+            if (np::overlap(body[i], sphere(o.sphere_center[k], o.sphere_radius[k]))) return true;
+        for (std::size_t k = 0; k < o.capsule_pose.size(); ++k)
+            if (np::overlap(body[i], np::make_shape(ShapeKind::Capsule, o.capsule_pose[k],
+                                                    {o.capsule_half_length[k], 0, 0}, o.capsule_radius[k])))
+                return true;
+    }
+    for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
+        if (np::overlap(body[m.self_pairs.a[k]], body[m.self_pairs.b[k]])) return true;
+    return false;
+}
+
+void random_config(const Level& l, std::mt19937_64& rng, double* q) {
+    for (std::size_t i = 0; i < l.stride; ++i) q[i] = std::uniform_real_distribution<double>(l.lower[i], l.upper[i])(rng);
+    if (l.base == BaseMode::SE3) {
+        std::normal_distribution<double> n;
+        double s = 0;
+        for (int i = 3; i < 7; ++i) {
+            q[i] = n(rng);
+            s += q[i] * q[i];
+        }
+        for (int i = 3; i < 7; ++i) q[i] /= std::sqrt(s);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("native checker equals brute force on a 5000-obstacle scene") {
+    Model m = toy::planar_snake(5, 0.25, {2});
+    std::mt19937_64 rng(5);
+    // Spread over 24 x 24 so that about half of the configurations (within 8 x 8) collide.
+    std::uniform_real_distribution<double> u(-12, 12), s(0.004, 0.025), yaw(-kPi, kPi);
+    for (int k = 0; k < 5000; ++k) {
+        const Vec3 c{u(rng), u(rng), 0};
+        switch (k % 3) {
+            case 0: toy::add_box(m, c, {2 * s(rng), 2 * s(rng), 1}, yaw(rng)); break;
+            case 1: toy::add_sphere(m, c, s(rng)); break;
+            default: toy::add_capsule(m, c, c + Vec3{s(rng), s(rng), 0}, k % 2 ? 0.0 : s(rng)); break;
+        }
+    }
+    NativeChecker checker(m);
+    int hits = 0, total = 0;
+    std::vector<double> q(m.full_level().stride);
+    for (std::size_t level = 0; level < m.levels.size(); ++level)
+        for (int k = 0; k < 1000; ++k) {
+            random_config(m.levels[level], rng, q.data());
+            const bool ref = brute_force_collides(m, level, q.data());
+            CHECK(checker.is_free(level, q.data()) == !ref);
+            CHECK(checker.find_contact(level, q.data()).has_value() == ref);
+            hits += ref;
+            ++total;
+        }
+    CHECK(hits > total / 10);
+    CHECK(hits < total * 9 / 10);
+}
+
+TEST_CASE("batch: first colliding index, early exit, checks counted") {
+    Model m = toy::planar_arm(3, 1.0, 0.1, kPi, {1});
+    toy::add_box(m, {0, 2.5, 0}, {1, 1, 1});
+    NativeChecker c(m);
+    const Level& full = m.full_level();
+    // Free (straight along +x), hits (up into the box), free, hits, free.
+    const std::vector<double> qs = {0, 0, 0, kPi / 2, 0, 0, 0, 0.5, 0, kPi / 2, 0, 0, -0.3, 0, 0};
+    CHECK(c.first_collision(m.levels.size() - 1, qs) == 1);
+    CHECK(c.checks() == 2);
+    CHECK(c.first_collision(m.levels.size() - 1, std::span(qs).subspan(2 * full.stride)) == 1);
+    CHECK(c.checks() == 4);
+    CHECK(c.first_collision(m.levels.size() - 1, std::span(qs).subspan(0, full.stride)) == -1);
+    CHECK(c.checks() == 5);
+    // The one-link level ends below the box.
+    const double q1[1] = {kPi / 2};
+    CHECK(c.is_free(0, q1));
+    const auto contact = c.find_contact(m.levels.size() - 1, qs.data() + full.stride);
+    REQUIRE(contact.has_value());
+    CHECK_FALSE(contact->self);
+    CHECK(describe(m, *contact) == "body l2 hits box box1");
+    FclChecker f(m);
+    CHECK(f.first_collision(m.levels.size() - 1, qs) == 1);
+    CHECK(f.checks() == 2);
+    CHECK(f.is_free(0, q1));
+    REQUIRE(f.find_contact(m.levels.size() - 1, qs.data() + full.stride).has_value());
+}
+
+TEST_CASE("self-collision: a folded arm, described") {
+    Model m = toy::planar_arm(4, 1.0, 0.1, kPi, {});
+    NativeChecker c(m);
+    FclChecker f(m);
+    // Fold links 3-4 back over link 1.
+    const double folded[4] = {0, 2.9, 2.9, 0};
+    const double straight[4] = {0, 0, 0, 0};
+    CHECK(c.is_free(0, straight));
+    CHECK(f.is_free(0, straight));
+    CHECK_FALSE(c.is_free(0, folded));
+    CHECK_FALSE(f.is_free(0, folded));
+    const auto contact = c.find_contact(0, folded);
+    REQUIRE(contact.has_value());
+    CHECK(contact->self);
+    CHECK(describe(m, *contact) == "body l1 hits body l3 (self-collision)");
+}
+
+TEST_CASE("describe names spheres and capsules by their global numbering") {
+    Model m = toy::planar_arm(2, 1.0, 0.1, kPi, {});
+    toy::add_box(m, {10, 10, 0}, {1, 1, 1});
+    toy::add_sphere(m, {1.5, 0, 0}, 0.2);
+    toy::add_capsule(m, {0.5, -1, 0}, {0.5, 1, 0}, 0);
+    NativeChecker c(m);
+    const double q[2] = {0, 0};
+    const auto contact = c.find_contact(0, q);
+    REQUIRE(contact.has_value());
+    CHECK(describe(m, *contact) == "body l1 hits capsule capsule1");
+    CHECK(describe(m, {false, 1, 1}) == "body l2 hits sphere sphere1");
+}
+
+TEST_CASE("planar capsule-box fast path gives the verdicts of the 3D routine") {
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> u(-2, 2), h(0.05, 1), r(0, 0.6), yaw(-kPi, kPi);
+    int hits = 0, misses = 0;
+    for (int k = 0; k < 50000; ++k) {
+        const np::Shape b = box({u(rng), u(rng), 0}, {h(rng), h(rng), 0.5}, rot_z(yaw(rng)));
+        const Vec3 a{u(rng), u(rng), 0};
+        const Vec3 e = k % 3 == 0 ? a : Vec3{u(rng), u(rng), 0};
+        const double radius = k % 7 == 0 ? 0.0 : r(rng);
+        const bool want = np::segment_box_within(a, e, b.pose, b.half, radius);
+        CHECK(np::segment_box_within_planar(a, e, b.pose, b.half, radius) == want);
+        (want ? hits : misses)++;
+    }
+    CHECK(hits > 5000);
+    CHECK(misses > 5000);
+    // Touching counts, on a face and at a corner of a turned box.
+    const np::Shape t = box({0, 0, 0}, {1, 0.5, 0.5}, rot_z(kPi / 2));
+    CHECK(np::segment_box_within_planar({0.5, -3, 0}, {0.5, 3, 0}, t.pose, t.half, 0));
+    CHECK_FALSE(np::segment_box_within_planar({0.5 + 1e-9, -3, 0}, {0.5 + 1e-9, 3, 0}, t.pose, t.half, 0));
+    CHECK(np::segment_box_within_planar({3.5, 5, 0}, {3.5, 5, 0}, t.pose, t.half, 5));  // corner (0.5, 1)
+    CHECK_FALSE(np::segment_box_within_planar({3.5, 5, 0}, {3.5, 5, 0}, t.pose, t.half, 4.999));
+}
+
+namespace {
+
+// A few random obstacles (the checker scans them linearly and uses its reach test) near the origin.
+void few_obstacles(Model& m, int count, double spread, bool planar, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-spread, spread), s(0.1, 0.6), yaw(-kPi, kPi);
+    for (int k = 0; k < count; ++k) {
+        const Vec3 c{u(rng), u(rng), planar ? 0.0 : u(rng)};
+        switch (k % 3) {
+            case 0: toy::add_box(m, c, {2 * s(rng), 2 * s(rng), planar ? 1.0 : 2 * s(rng)}, yaw(rng)); break;
+            case 1: toy::add_sphere(m, c, s(rng)); break;
+            default: toy::add_capsule(m, c, c + Vec3{s(rng), s(rng), planar ? 0.0 : s(rng)}, k % 2 ? 0.0 : s(rng)); break;
+        }
+    }
+}
+
+void no_self_pairs(Model& m) {
+    m.self_pairs = {};
+    for (Level& l : m.levels) l.pair_begin = l.pair_end = 0;
+}
+
+// Every level of m, native against brute force; returns {colliding, total}.
+std::pair<int, int> against_brute_force(Model& m, std::uint64_t seed, bool move_base = false) {
+    NativeChecker checker(m);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> shift(-1, 1);
+    int hits = 0, total = 0;
+    std::vector<double> q(m.full_level().stride + 1);
+    for (std::size_t level = 0; level < m.levels.size(); ++level)
+        for (int k = 0; k < 1500; ++k) {
+            // A fixed base moved between queries: the checker must not keep a stale reach verdict.
+            if (move_base && k % 50 == 0) m.chain.base_pose.pos = {shift(rng), shift(rng), 0};
+            random_config(m.levels[level], rng, q.data());
+            const bool ref = brute_force_collides(m, level, q.data());
+            CHECK(checker.is_free(level, q.data()) == !ref);
+            CHECK(checker.find_contact(level, q.data()).has_value() == ref);
+            // Twice in a row: the remembered last hit must not change the verdict.
+            CHECK(checker.is_free(level, q.data()) == !ref);
+            hits += ref;
+            ++total;
+        }
+    return {hits, total};
+}
+
+}  // namespace
+
+TEST_CASE("few obstacles (linear scan, reach test) equal brute force, with and without self pairs") {
+    for (const bool pairs : {true, false}) {
+        Model snake = toy::planar_snake(4, 0.3, {1, 2});
+        few_obstacles(snake, 8, 2.0, true, 41);
+        if (!pairs) no_self_pairs(snake);
+        const auto [sh, st] = against_brute_force(snake, 43);
+        CHECK(sh > st / 50);
+        CHECK(sh < st * 19 / 20);
+
+        Model arm = toy::planar_arm(5, 0.4, 0.04, kPi, {2, 3});
+        few_obstacles(arm, 4, 1.5, true, 47);
+        if (!pairs) no_self_pairs(arm);
+        const auto [ah, at] = against_brute_force(arm, 53, true);
+        CHECK(ah > at / 50);
+        CHECK(ah < at * 19 / 20);
+
+        // Between the linear scan's limit and the reach test's: grid plus reach test.
+        Model spatial = toy::spatial_snake(4, 0.3, {2});
+        few_obstacles(spatial, 20, 1.5, false, 59);
+        if (!pairs) no_self_pairs(spatial);
+        const auto [ph, pt] = against_brute_force(spatial, 61);
+        CHECK(ph > pt / 50);
+        CHECK(ph < pt * 19 / 20);
+    }
+}
+
+TEST_CASE("planar kinematics and tests give the verdicts of the 3D path") {
+    // The same scene declared a space world takes the general 3D path throughout.
+    const auto compare = [](Model plane, std::uint64_t seed) {
+        Model space = plane;
+        space.world = WorldKind::Space;
+        NativeChecker a(plane), b(space);
+        std::mt19937_64 rng(seed);
+        int hits = 0, total = 0;
+        std::vector<double> q(plane.full_level().stride + 1);
+        for (std::size_t level = 0; level < plane.levels.size(); ++level)
+            for (int k = 0; k < 3000; ++k) {
+                random_config(plane.levels[level], rng, q.data());
+                const bool hit = !b.is_free(level, q.data());
+                CHECK(a.is_free(level, q.data()) == !hit);
+                hits += hit;
+                ++total;
+            }
+        CHECK(hits > total / 50);
+        CHECK(hits < total * 49 / 50);
+    };
+    Model snake = toy::planar_snake(5, 0.3, {1, 3});
+    toy::scatter_obstacles(snake, 40, 0.1, 71);
+    compare(snake, 73);
+    Model few = toy::planar_snake(4, 0.3, {2});
+    few_obstacles(few, 8, 2.0, true, 79);
+    compare(few, 83);
+    Model arm = toy::planar_arm(6, 0.4, 0.04, kPi, {3});
+    arm.chain.base_pose.pos = {0.2, -0.1, 0};
+    arm.chain.base_pose.rot = rot_z(0.3);
+    few_obstacles(arm, 5, 1.5, true, 89);
+    compare(arm, 97);
+}

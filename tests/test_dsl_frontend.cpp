@@ -1,0 +1,388 @@
+// The .qs front end: what the compiled Model holds (engine/model.hpp's filling rules), and the
+// limits, overrides and diagnostics that the golden tests do not pin one by one.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "dsl/frontend.hpp"
+#include "dsl/source.hpp"
+#include "dsl/syntax.hpp"
+#include "dsl/token.hpp"
+#include "engine/math.hpp"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+const char* kSnake = R"(
+let alpha = 0.115
+world plane {
+  bounds (-3, -3) (3, 3)
+  box upper { at (0, (3 + alpha) / 2) size (0.6, 3 - alpha) }
+  box lower { at (0, -(3 + alpha) / 2) size (0.6, 3 - alpha) rot 90 deg }
+}
+robot snake {
+  base planar {
+    body disk 0.1
+    next 0.1
+  }
+  link l1 {
+    joint revolute (-90 deg, 90 deg)
+    body capsule 0.4 radius 0.04
+  }
+}
+quotients snake {
+  SE2 = keep 0 links
+  R2  = position disk 0.1
+}
+problem {
+  start (-2, 0, 0, 0)
+  goal (2, 0, 3 * pi, 0)
+  sequence R2 SE2 snake
+  sequence direct = snake
+}
+)";
+
+qs::Model must_compile(std::string_view text, const qs::CompileOptions& o = {}) {
+    auto m = qs::compile_source("test.qs", text, o);
+    if (!m) FAIL_CHECK(qs::render(m.error()));
+    REQUIRE(m.has_value());
+    return std::move(*m);
+}
+
+qs::Diagnostics must_fail(std::string_view text, const qs::CompileOptions& o = {}) {
+    auto m = qs::compile_source("test.qs", text, o);
+    REQUIRE_FALSE(m.has_value());
+    return m.error();
+}
+
+std::string arm(int links, const std::string& extra = "") {
+    std::string s = "world plane { bounds (-9, -9) (9, 9) }\nrobot arm {\n  base fixed { at (0, 0) body disk 0.05 }\n";
+    s += "  repeat " + std::to_string(links) + " link l {\n    joint revolute (-1, 1)\n    body capsule 0.1 radius 0.01\n    next 0.1\n  }\n}\n";
+    s += extra;
+    // The goal turns the first joint only: a goal equal to the start is an error.
+    std::string zeros;
+    for (int i = 1; i < links; ++i) zeros += ", 0";
+    s += "problem {\n  start (0" + zeros + ")\n  goal (0.5" + zeros + ")\n}\n";
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("lexer: numbers, ranges, keywords and spans") {
+    qs::dsl::DiagSink sink;
+    const std::string_view text = "let x = .5 + 1e-3 * 2.5E+2\nfor i in 0..10";
+    const auto t = qs::dsl::lex(text, 0, sink);
+    CHECK(sink.empty());
+    using qs::dsl::Tok;
+    REQUIRE(t.size() == 16);
+    CHECK(t.kind[0] == Tok::Keyword);
+    CHECK(t.kw[0] == qs::dsl::Kw::Let);
+    CHECK(t.kind[1] == Tok::Ident);
+    CHECK(t.kind[3] == Tok::Number);
+    CHECK(text.substr(t.begin[3], t.end[3] - t.begin[3]) == ".5");
+    CHECK(t.kind[8] == Tok::Newline);
+    CHECK(t.kind[12] == Tok::Number);  // "0" of "0..10", not "0."
+    CHECK(t.kind[13] == Tok::DotDot);
+    CHECK(t.kind[15] == Tok::Eof);
+}
+
+TEST_CASE("number literals are read correctly rounded (fast path and from_chars agree)") {
+    std::uint64_t s = 12345;
+    for (int i = 0; i < 20000; ++i) {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        const std::uint64_t m = (s >> 11) % 1000000000000000ull;
+        const int k = static_cast<int>((s >> 3) % 16);
+        std::string lit = std::to_string(m);
+        if (k > 0) {
+            while (lit.size() <= static_cast<std::size_t>(k)) lit.insert(lit.begin(), '0');
+            lit.insert(lit.end() - k, '.');
+        }
+        double expected = 0;
+        std::from_chars(lit.data(), lit.data() + lit.size(), expected);
+        qs::dsl::DiagSink sink;
+        const std::string text = "let a = " + lit;
+        const auto toks = qs::dsl::lex(text, 0, sink);
+        const auto tree = qs::dsl::parse(text, 0, toks, sink);
+        REQUIRE(sink.empty());
+        const auto stmt = tree.children(tree.root)[0];
+        const auto num = tree.children(stmt)[3];
+        CAPTURE(lit);
+        REQUIRE(tree.number_of(num) == expected);
+    }
+}
+
+TEST_CASE("narrow passage: levels, bodies, bounds and start in the documented layout") {
+    const qs::Model m = must_compile(kSnake);
+    CHECK(m.world == qs::WorldKind::Plane);
+    CHECK(m.robot_name == "snake");
+    REQUIRE(m.levels.size() == 3);
+    // Sorted by dimension, the full robot last.
+    CHECK(m.levels[0].name == "R2");
+    CHECK(m.levels[0].base == qs::BaseMode::R2);
+    CHECK(m.levels[0].dimension == 2);
+    CHECK(m.levels[0].stride == 2);
+    CHECK(m.levels[1].name == "SE2");
+    CHECK(m.levels[1].base == qs::BaseMode::SE2);
+    CHECK(m.levels[1].links == 0);
+    CHECK(m.levels[1].dimension == 3);
+    CHECK(m.levels[2].name == "snake");
+    CHECK(m.levels[2].full);
+    CHECK(m.levels[2].links == 1);
+    CHECK(m.levels[2].dimension == 4);
+    CHECK(m.levels[2].stride == 4);
+    // Bodies: base disk (frame 0), link capsule (frame 1), then the R2 disk appended.
+    REQUIRE(m.bodies.size() == 3);
+    CHECK(m.bodies.frame[0] == 0);
+    CHECK(m.bodies.name[0] == "base");
+    CHECK(m.bodies.frame[1] == 1);
+    CHECK(m.bodies.kind[1] == qs::ShapeKind::Capsule);
+    CHECK(m.bodies.local[1].pos.x == doctest::Approx(0.2));
+    CHECK(m.bodies.half[1].x == doctest::Approx(0.2));
+    CHECK(m.bodies.radius[1] == doctest::Approx(0.04));
+    CHECK(m.bodies.name[2] == "R2.disk");
+    CHECK(m.bodies.kind[2] == qs::ShapeKind::Sphere);
+    CHECK(m.bodies.radius[2] == doctest::Approx(0.1));
+    CHECK(m.levels[0].body_begin == 2);
+    CHECK(m.levels[0].body_end == 3);
+    CHECK(m.levels[1].body_begin == 0);
+    CHECK(m.levels[1].body_end == 1);
+    CHECK(m.levels[2].body_end == 2);
+    // Storage bounds: base position from the world, theta [-pi, pi], the joint's limits.
+    REQUIRE(m.levels[2].lower.size() == 4);
+    CHECK(m.levels[2].lower[0] == -3);
+    CHECK(m.levels[2].upper[1] == 3);
+    CHECK(m.levels[2].lower[2] == doctest::Approx(-kPi));
+    CHECK(m.levels[2].upper[3] == doctest::Approx(kPi / 2));
+    CHECK(m.levels[0].lower.size() == 2);
+    CHECK(m.chain.base == qs::BaseKind::Planar);
+    CHECK(m.chain.base_next.pos.x == doctest::Approx(0.1));
+    CHECK(m.chain.joint_coordinate[0] == 0);
+    // Start and goal in storage coordinates; theta wrapped into [-pi, pi].
+    REQUIRE(m.problem.goal.size() == 4);
+    CHECK(m.problem.start[0] == -2);
+    CHECK(std::abs(m.problem.goal[2]) == doctest::Approx(kPi));
+    // Sequences: unnamed ones are named by their dimensions.
+    REQUIRE(m.problem.sequences.size() == 2);
+    CHECK(m.problem.sequences[0].name == "QRRT_(2,3,4)");
+    CHECK(m.problem.sequences[0].levels == std::vector<std::uint16_t>{0, 1, 2});
+    CHECK(m.problem.sequences[1].name == "direct");
+    // Obstacles: planar boxes get z half extent 0.5; `rot` turns about z.
+    REQUIRE(m.obstacles.box_pose.size() == 2);
+    CHECK(m.obstacles.box_half[0].x == doctest::Approx(0.3));
+    CHECK(m.obstacles.box_half[0].z == 0.5);
+    CHECK(m.obstacles.box_pose[0].pos.y == doctest::Approx((3 + 0.115) / 2));
+    CHECK(m.obstacles.box_pose[1].rot.m[1] == doctest::Approx(-1));  // Rz(90 deg): x' = -y
+    CHECK(m.obstacles.box_name[1] == "lower");
+    // Settings defaults.
+    CHECK(m.problem.settings.goal_bias == 0.05);
+    CHECK(m.problem.settings.resolution == 0.01);
+    CHECK(m.problem.settings.time_limit == 60);
+    CHECK(m.problem.settings.seed == 1);
+    CHECK(m.problem.settings.range == 0);
+    CHECK(m.problem.settings.iteration_limit == 0);
+    CHECK(m.problem.settings.simplify);
+    REQUIRE(m.constants.size() == 1);
+    CHECK(m.constants[0].name == "alpha");
+}
+
+TEST_CASE("--set replaces a top-level let before it is used") {
+    qs::CompileOptions o;
+    o.overrides.push_back({"alpha", 0.3});
+    const qs::Model m = must_compile(kSnake, o);
+    CHECK(m.constants[0].value == 0.3);
+    CHECK(m.obstacles.box_pose[0].pos.y == doctest::Approx(3.3 / 2));
+
+    qs::CompileOptions bad;
+    bad.overrides.push_back({"alpah", 0.3});
+    const auto d = must_fail(kSnake, bad);
+    REQUIRE(d.size() == 1);
+    CHECK(d[0].file == "<command line>");
+    CHECK(d[0].help == "did you mean `alpha`?");
+}
+
+TEST_CASE("parse_override") {
+    auto o = qs::parse_override("alpha=0.12");
+    REQUIRE(o.has_value());
+    CHECK(o->name == "alpha");
+    CHECK(o->value == 0.12);
+    CHECK(qs::parse_override("beta=-2")->value == -2);
+    CHECK_FALSE(qs::parse_override("alpha").has_value());
+    CHECK_FALSE(qs::parse_override("=1").has_value());
+    CHECK_FALSE(qs::parse_override("alpha=x").has_value());
+    CHECK_FALSE(qs::parse_override("alpha=1e999").has_value());
+    CHECK_FALSE(qs::parse_override("size=1").has_value());
+    CHECK_FALSE(qs::parse_override("1a=1").has_value());
+}
+
+TEST_CASE("render: file:line:col, the line, a caret under the span, help") {
+    const auto d = must_fail("let a = 1\nlet b = a + c\n");
+    const std::string r = qs::render(d);
+    CHECK(r.find("test.qs:2:13: error: unknown constant `c`\n  let b = a + c\n              ^\n") != std::string::npos);
+}
+
+TEST_CASE("fixed arm: repeat names, joint coordinates, self-collision pairs per level") {
+    const qs::Model m = must_compile(arm(4, "quotients arm {\n  R1 = keep 1 links\n  R2 = keep l1 l2\n}\n"));
+    REQUIRE(m.chain.links() == 4);
+    CHECK(m.chain.link_name[3] == "l4");
+    CHECK(m.chain.joint_coordinate[3] == 3);
+    CHECK(m.chain.base_pose.pos.x == 0);
+    REQUIRE(m.levels.size() == 3);
+    CHECK(m.levels[0].links == 1);
+    CHECK(m.levels[1].links == 2);
+    CHECK(m.levels[0].base == qs::BaseMode::None);
+    // Bodies on frames 0..4; pairs need |frame difference| > 1.
+    const auto& sp = m.self_pairs;
+    std::size_t expected = 0;
+    for (std::size_t j = 0; j < m.bodies.size(); ++j)
+        for (std::size_t i = 0; i < j; ++i) expected += m.bodies.frame[j] > m.bodies.frame[i] + 1;
+    CHECK(sp.a.size() == expected);
+    CHECK(expected == 6);  // (0,2) (0,3) (0,4) (1,3) (1,4) (2,4)
+    for (const qs::Level& l : m.levels) {
+        for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k) {
+            CHECK(sp.a[k] < l.body_end);
+            CHECK(sp.b[k] < l.body_end);
+        }
+    }
+    CHECK(m.levels[0].pair_end - m.levels[0].pair_begin == 0);
+    CHECK(m.levels[1].pair_end - m.levels[1].pair_begin == 1);  // base vs l2
+    CHECK(m.levels[2].pair_end - m.levels[2].pair_begin == 6);
+    // Default trivial sequence.
+    REQUIRE(m.problem.sequences.size() == 1);
+    CHECK(m.problem.sequences[0].name == "QRRT_(4)");
+}
+
+TEST_CASE("self_collision off leaves no pairs") {
+    std::string s = arm(3);
+    s.replace(s.find("robot arm {\n") + 12, 0, "  self_collision off\n");
+    const qs::Model m = must_compile(s);
+    CHECK(m.self_pairs.a.empty());
+    CHECK_FALSE(m.chain.self_collision);
+}
+
+TEST_CASE("spatial base: quaternion start, stride 7, R3 sphere and settings") {
+    const qs::Model m = must_compile(R"(
+world space {
+  bounds (-2, -2, -1) (2, 2, 1)
+  capsule pole { from (-1, -1, -1) to (-1, -1, 1) radius 0.05 }
+}
+robot drone {
+  base spatial {
+    body sphere 0.15
+  }
+  link prop {
+    joint continuous z
+    body capsule from (-0.2, 0, 0) to (0.2, 0, 0) radius 0.01
+  }
+}
+quotients drone {
+  R3 = position sphere 0.1
+}
+problem {
+  start (-1.5, 0, 0, 0.1, 0.2, 90 deg, 4)
+  goal (1.5, 0, 0, 0, 0, 0, 0)
+  time 250 ms
+  goal_bias 0.1
+}
+)");
+    REQUIRE(m.levels.size() == 2);
+    const qs::Level& full = m.levels[1];
+    CHECK(full.base == qs::BaseMode::SE3);
+    CHECK(full.dimension == 7);
+    CHECK(full.stride == 8);
+    CHECK(full.lower[3] == -1);
+    CHECK(full.upper[6] == 1);
+    CHECK(m.levels[0].base == qs::BaseMode::R3);
+    CHECK(m.levels[0].stride == 3);
+    REQUIRE(m.problem.start.size() == 8);
+    const qs::Quat q = qs::quat_from_rpy(0.1, 0.2, kPi / 2);
+    CHECK(m.problem.start[3] == doctest::Approx(q.x));
+    CHECK(m.problem.start[6] == doctest::Approx(q.w));
+    CHECK(m.problem.start[7] == doctest::Approx(4 - 2 * kPi));  // continuous joints wrap
+    CHECK(m.problem.settings.time_limit == doctest::Approx(0.25));
+    CHECK(m.problem.settings.goal_bias == 0.1);
+    // A capsule from P to Q: centred, local x along the segment.
+    CHECK(m.obstacles.capsule_half_length[0] == doctest::Approx(1));
+    CHECK(m.obstacles.capsule_pose[0].pos.z == doctest::Approx(0));
+    const qs::Vec3 x = qs::column(m.obstacles.capsule_pose[0].rot, 0);
+    CHECK(x.z == doctest::Approx(1));
+    CHECK(m.bodies.name.back() == "R3.sphere");
+}
+
+TEST_CASE("for loops name their obstacles NAME_i") {
+    const qs::Model m = must_compile(arm(1, "").replace(0, 38, "world plane { bounds (-9, -9) (9, 9)\n for i in 0 .. 3 {\n  for j in 1 .. 3 {\n   disk post { at (i, j) radius 0.1 }\n  }\n }\n}\n"));
+    REQUIRE(m.obstacles.sphere_name.size() == 6);
+    CHECK(m.obstacles.sphere_name[0] == "post_0_1");
+    CHECK(m.obstacles.sphere_name[5] == "post_2_2");
+    CHECK(m.obstacles.sphere_center[5].x == 2);
+}
+
+TEST_CASE("includes resolve relative to the including file") {
+    auto m = qs::compile_file("tests/qs/with_include.qs");
+    if (!m) FAIL_CHECK(qs::render(m.error()));
+    REQUIRE(m.has_value());
+    CHECK(m->obstacles.sphere_name.size() == 4);
+    CHECK(m->obstacles.sphere_radius[0] == doctest::Approx(0.1));
+}
+
+TEST_CASE("did you mean: the nearest link name") {
+    const auto d = must_fail(arm(8, "quotients arm {\n  R = keep l1 l2 l9\n}\n"));
+    REQUIRE(d.size() == 1);
+    CHECK(d[0].message == "unknown link `l9` in robot `arm`");
+    CHECK(d[0].help == "did you mean `l8`?");
+    CHECK(d[0].line == 11);
+    CHECK(d[0].column == 18);
+    CHECK(d[0].length == 2);
+}
+
+TEST_CASE("limits: links, quotients, file size, error cap") {
+    CHECK(must_fail(arm(4097))[0].message.find("4096") != std::string::npos);
+    std::string two = arm(1);
+    two.replace(two.find("  repeat"), 0, "  repeat 4000 link a {\n    joint fixed\n  }\n  repeat 100 link b {\n    joint fixed\n  }\n");
+    CHECK(must_fail(two)[0].message.find("more than 4096 links") != std::string::npos);
+    std::string many = "quotients arm {\n";
+    for (int k = 1; k <= 65; ++k) many += "  Q" + std::to_string(k) + " = keep " + std::to_string(k) + " links\n";
+    CHECK(must_fail(arm(70, many + "}\n"))[0].message.find("more than 64 quotient") != std::string::npos);
+    std::string big(qs::dsl::kMaxFileBytes + 1, ' ');
+    const auto d = must_fail(big);
+    CHECK(d[0].message.find("16 MiB") != std::string::npos);
+    std::string errors;
+    for (int i = 0; i < 30; ++i) errors += "let a" + std::to_string(i) + " = )\n";
+    const auto e = must_fail(errors);
+    CHECK(e.size() == qs::dsl::kMaxErrors + 1);
+    CHECK(e.back().message.find("too many errors") != std::string::npos);
+}
+
+TEST_CASE("deep nesting is a diagnostic, not a stack overflow") {
+    std::string deep = "let a = " + std::string(100000, '(') + "1";
+    CHECK(must_fail(deep)[0].message.find("nests deeper") != std::string::npos);
+    std::string chain = "let a = 1";
+    for (int i = 0; i < 100000; ++i) chain += " + 1";
+    CHECK(must_fail(chain)[0].message.find("nests deeper") != std::string::npos);
+    std::string minus = "let a = " + std::string(100000, '-') + "1";
+    CHECK(must_fail(minus)[0].message.find("nests deeper") != std::string::npos);
+    std::string blocks = "world plane " + std::string(100000, '{');
+    const auto bd = must_fail(blocks);
+    CHECK(bd.size() <= 3);  // the depth, and what the outer blocks then lack
+    CHECK(std::any_of(bd.begin(), bd.end(), [](const qs::Diagnostic& x) { return x.message == "blocks nest deeper than 256"; }));
+}
+
+TEST_CASE("the position disk must fit inside a base body at every orientation") {
+    std::string base = kSnake;
+    const auto at = base.find("R2  = position disk 0.1");
+    base.replace(at, 23, "R2  = position disk 0.11");
+    const auto d = must_fail(base);
+    REQUIRE(d.size() >= 1);
+    CHECK(d[0].message.find("is not a simplification of") != std::string::npos);
+    CHECK(d[0].help.find("radius at most 0.1 fits") != std::string::npos);
+}
+
+TEST_CASE("an included file cannot include itself") {
+    auto m = qs::compile_file("tests/golden/include_cycle.qs");
+    REQUIRE_FALSE(m.has_value());
+    CHECK(m.error()[0].message.find("include cycle") != std::string::npos);
+}

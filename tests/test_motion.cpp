@@ -1,0 +1,124 @@
+// Edge validation: which states are checked, in what order, and that thin obstacles are found.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include "engine/collision.hpp"
+#include "engine/fcl_checker.hpp"
+#include "engine/motion.hpp"
+#include "engine/space.hpp"
+#include "tests/support/toy_models.hpp"
+
+namespace {
+
+// Records every state it is asked about; collides when the first coordinate lies in [lo, hi].
+struct BandChecker {
+    std::size_t stride = 1;
+    double lo = 1e9, hi = -1e9;
+    std::vector<double> seen;  // first coordinates, in the order asked
+    std::uint64_t calls = 0, n = 0;
+
+    std::int64_t first_collision(std::size_t, std::span<const double> configs) {
+        ++calls;
+        for (std::size_t c = 0; c * stride < configs.size(); ++c) {
+            ++n;
+            const double x = configs[c * stride];
+            seen.push_back(x);
+            if (x >= lo && x <= hi) return static_cast<std::int64_t>(c);
+        }
+        return -1;
+    }
+    std::uint64_t checks() const { return n; }
+};
+
+}  // namespace
+
+TEST_CASE("edge_segments: n = max(1, ceil(d / step))") {
+    CHECK(qs::edge_segments(1.0, 0.1) == 10);
+    CHECK(qs::edge_segments(1.01, 0.1) == 11);
+    CHECK(qs::edge_segments(0.0, 0.1) == 1);
+    CHECK(qs::edge_segments(1e-9, 0.1) == 1);
+    CHECK(qs::fine_resolution(0.01) == doctest::Approx(0.001));
+}
+
+TEST_CASE("a free edge checks exactly the states i/n, i = 1..n, each once, b first") {
+    qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 2, {});
+    const qs::Metric m = qs::metric_for(arm.full_level());
+    BandChecker band;
+    band.stride = 2;
+    const double a[2] = {0, 0}, b[2] = {1.3, 0};
+    const double step = 0.05;
+    qs::MotionValidator<BandChecker> motion(m, 0, step);
+    REQUIRE(motion.valid(band, a, b));
+    const std::uint32_t n = qs::edge_segments(1.3, step);
+    REQUIRE(band.seen.size() == n);
+    CHECK(band.seen.front() == 1.3);
+    CHECK(band.seen[1] == doctest::Approx(0.65));  // then the midpoint
+    std::vector<double> expect;
+    for (std::uint32_t i = 1; i <= n; ++i) {
+        double q[2];
+        qs::interpolate(m, a, b, static_cast<double>(i) / n, q);
+        expect.push_back(q[0]);
+    }
+    std::vector<double> got = band.seen;
+    std::sort(got.begin(), got.end());
+    CHECK(got == expect);  // bit for bit the states `qsplan verify` checks
+    CHECK(band.calls < n);  // batched
+    CHECK(motion.states() == n);
+}
+
+TEST_CASE("a thin band in the middle of a long edge is found after a few states") {
+    qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 2, {});
+    const qs::Metric m = qs::metric_for(arm.full_level());
+    BandChecker band;
+    band.stride = 2;
+    const double step = 0.01;
+    band.lo = 0.5 - 0.6 * step;
+    band.hi = 0.5 + 0.6 * step;  // wider than one step, so some state must land in it
+    const double a[2] = {0, 0.3}, b[2] = {1, 0.3};
+    qs::MotionValidator<BandChecker> motion(m, 0, step);
+    CHECK_FALSE(motion.valid(band, a, b));
+    CHECK(band.seen.size() <= 4);  // b, then the midpoint
+    // A band off the middle is still found, after more states, and never missed.
+    band.seen.clear();
+    band.lo = 0.731 - 0.6 * step;
+    band.hi = 0.731 + 0.6 * step;
+    CHECK_FALSE(motion.valid(band, a, b));
+    CHECK(band.seen.size() < 100);
+    // The first colliding state along the edge, in order, for reports.
+    std::uint32_t segments = 0;
+    std::vector<double> state;
+    const std::uint32_t i = qs::first_colliding_state(band, m, 0, a, b, step, segments, state);
+    CHECK(segments == 100);
+    CHECK(i == 73);
+    CHECK(state[0] == doctest::Approx(0.73));
+}
+
+TEST_CASE("a thin wall crossed by an arm edge is found by both checkers; a clear edge passes") {
+    // One link of length 1 sweeping from 0 to 1 rad across a wall 0.01 thick at 0.5 rad.
+    qs::Model arm = qs::toy::planar_arm(1, 1.0, 0.02, 3.0, {});
+    const double ang = 0.5;
+    qs::toy::add_box(arm, {0.7 * std::cos(ang), 0.7 * std::sin(ang), 0}, {0.3, 0.01, 1}, ang);
+    const qs::Metric m = qs::metric_for(arm.full_level());
+    const double step = qs::edge_step(m, 0.01);
+    qs::NativeChecker native(arm);
+    qs::FclChecker fcl(arm);
+    const double a[1] = {0}, b[1] = {1}, c[1] = {0.3}, d[1] = {-1};
+    REQUIRE(native.is_free(0, a));
+    REQUIRE(native.is_free(0, b));
+    qs::MotionValidator<qs::NativeChecker> vn(m, 0, step);
+    qs::MotionValidator<qs::FclChecker> vf(m, 0, step);
+    CHECK_FALSE(vn.valid(native, a, b));
+    CHECK_FALSE(vn.valid(native, b, a));
+    CHECK_FALSE(vf.valid(fcl, a, b));
+    CHECK(vn.valid(native, a, c));
+    CHECK(vn.valid(native, a, d));
+    CHECK(vf.valid(fcl, a, d));
+    // Too coarse a step jumps over the wall: the resolution matters.
+    qs::MotionValidator<qs::NativeChecker> coarse(m, 0, 1.0);
+    CHECK(coarse.valid(native, a, b));
+}

@@ -1,0 +1,259 @@
+// `qsplan FILE.qs` and `qsplan verify` end to end, as a user runs them: exit codes, output
+// files, determinism, and verification catching a broken path.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path& scratch() {
+    static const fs::path dir = [] {
+        fs::path d = fs::temp_directory_path() / ("qsplan-cli-" + std::to_string(::getpid()));
+        fs::create_directories(d);
+        return d;
+    }();
+    return dir;
+}
+
+struct Run {
+    int status = -1;
+    std::string out;  // stdout and stderr
+};
+
+Run run(const std::string& args) {
+    const fs::path log = scratch() / "log.txt";
+    const std::string cmd = std::string(QS_QSPLAN) + " " + args + " > " + log.string() + " 2>&1";
+    Run r;
+    const int raw = std::system(cmd.c_str());
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    r.out = ss.str();
+    return r;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = scratch() / name;
+    std::ofstream(p) << text;
+    return p.string();
+}
+
+nlohmann::json read_json(const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in);
+}
+
+// A 4-link arm that must fold under a box; `bx` moves a second box onto the start for tests.
+const char* kArm = R"(
+let bx = 5
+world plane {
+  bounds (-3, -3) (6, 3)
+  box block { at (1.2, 0.9) size (0.5, 0.5) }
+  box mover { at (bx, 0) size (0.2, 0.2) }
+}
+robot arm {
+  base fixed { at (0, 0) body disk 0.05 }
+  repeat 4 link l {
+    joint revolute (-150 deg, 150 deg)
+    body capsule 0.5 radius 0.03
+    next 0.5
+  }
+}
+quotients arm {
+  R1 = keep 1 links
+  R2 = keep 2 links
+}
+problem {
+  start (0, 0, 0, 0)
+  goal (80 deg, 0, 0, 0)
+  sequence best = R1 R2 arm
+  sequence rrt = arm
+  time 30 s
+  seed 1
+}
+)";
+
+// One link between two walls: the goal (pointing up, clear of the walls) is out of reach.
+const char* kStuck = R"(
+world plane {
+  bounds (-3, -3) (3, 3)
+  box wall { at (1.0, 0.45) size (1.6, 0.1) }
+  box floor { at (1.0, -0.45) size (1.6, 0.1) }
+}
+robot arm {
+  base fixed { at (0, 0) body disk 0.05 }
+  link l1 {
+    joint revolute (-150 deg, 150 deg)
+    body capsule 1.0 radius 0.03
+  }
+}
+problem {
+  start (0)
+  goal (90 deg)
+  time 60 s
+}
+)";
+
+// After the exec (the forked test process catches SIGINT itself), with qsplan's handler in place.
+bool catches_sigint(pid_t pid) {
+    std::ifstream cmdline("/proc/" + std::to_string(pid) + "/cmdline");
+    std::string argv0;
+    std::getline(cmdline, argv0, '\0');
+    if (argv0 != QS_QSPLAN) return false;
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    std::string line;
+    while (std::getline(status, line))
+        if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGINT - 1)) & 1;
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("plan, write, verify; same seed same path") {
+    const std::string qs = write("arm.qs", kArm);
+    const std::string out1 = (scratch() / "a.json").string(), out2 = (scratch() / "b.json").string();
+    Run r = run(qs + " --out " + out1 + " --seed 4");
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("solved in") != std::string::npos);
+    CHECK(r.out.find("path length") != std::string::npos);
+    const auto j = read_json(out1);
+    CHECK(j["solved"] == true);
+    CHECK(j["seed"] == 4);
+    CHECK(j["checker"] == "native");
+    CHECK(j["sequence"]["name"] == "best");
+    CHECK(j["sequence"]["levels"].size() == 3);
+    CHECK(j["levels"].size() == 3);
+    CHECK(j["levels"][2]["dimension"] == 4);
+    CHECK(j["path"].size() >= 2);
+    CHECK(j["path"][0].size() == 4);
+    CHECK(j["path_length"].get<double>() <= j["path_length_raw"].get<double>());
+    CHECK_FALSE(fs::exists(out1 + ".tmp." + std::to_string(::getpid())));
+
+    Run v = run("verify " + qs + " " + out1);
+    INFO(v.out);
+    CHECK(v.status == 0);
+    CHECK(v.out.find("path valid:") != std::string::npos);
+
+    REQUIRE(run(qs + " --out " + out2 + " --seed 4").status == 0);
+    CHECK(read_json(out2)["path"] == j["path"]);
+
+    // Plain RRT, the FCL checker, no shortcutting.
+    Run k1 = run(qs + " --out " + out2 + " --sequence rrt --checker fcl --no-simplify --seed 2");
+    INFO(k1.out);
+    REQUIRE(k1.status == 0);
+    const auto j2 = read_json(out2);
+    CHECK(j2["levels"].size() == 1);
+    CHECK(j2["path_length"] == j2["path_length_raw"]);
+    CHECK(run("verify " + qs + " " + out2).status == 0);
+
+    // --set values are recorded, and verify applies them to check the scene that was planned.
+    Run s = run(qs + " --out " + out2 + " --set bx=-2.5");
+    REQUIRE(s.status == 0);
+    CHECK(read_json(out2)["overrides"][0]["name"] == "bx");
+    Run vs = run("verify " + qs + " " + out2);
+    INFO(vs.out);
+    CHECK(vs.status == 0);
+    CHECK(vs.out.find("applying --set bx=-2.5") != std::string::npos);
+}
+
+TEST_CASE("verify rejects a path through an obstacle (exit 1) and bad files (exit 2)") {
+    const std::string qs = write("arm.qs", kArm);
+    const std::string good = (scratch() / "good.json").string();
+    REQUIRE(run(qs + " --out " + good).status == 0);
+    auto j = read_json(good);
+
+    // Straight from start to goal: the arm swings through the block.
+    auto straight = j;
+    straight["path"] = {j["path"].front(), j["path"].back()};
+    const std::string bad = write("straight.json", straight.dump());
+    Run v = run("verify " + qs + " " + bad);
+    INFO(v.out);
+    CHECK(v.status == 1);
+    CHECK(v.out.find("segment 0") != std::string::npos);
+    CHECK(v.out.find("box block") != std::string::npos);
+
+    // A path that does not end at the goal.
+    auto shortened = j;
+    shortened["path"] = {j["path"].front(), j["path"].front()};
+    CHECK(run("verify " + qs + " " + write("short.json", shortened.dump())).status == 1);
+
+    CHECK(run("verify " + qs + " " + write("trunc.json", j.dump().substr(0, 40))).status == 2);
+    auto wrong_dim = j;
+    wrong_dim["path"][0] = {0, 0, 0};
+    Run w = run("verify " + qs + " " + write("dim.json", wrong_dim.dump()));
+    CHECK(w.status == 2);
+    CHECK(w.out.find("4 numbers") != std::string::npos);
+    auto outside = j;
+    outside["path"][1][0] = 4.0;  // beyond the joint's 150 degrees
+    Run o = run("verify " + qs + " " + write("out.json", outside.dump()));
+    CHECK(o.status == 2);
+    CHECK(o.out.find("outside") != std::string::npos);
+    CHECK(run("verify " + qs + " " + (scratch() / "missing.json").string()).status == 2);
+}
+
+TEST_CASE("bad input exits 2 with a clear message") {
+    const std::string qs = write("arm.qs", kArm);
+    Run s = run(qs + " --sequence nope");
+    CHECK(s.status == 2);
+    CHECK(s.out.find("best") != std::string::npos);
+    CHECK(s.out.find("rrt") != std::string::npos);
+
+    Run c = run(qs + " --set bx=0.75");
+    CHECK(c.status == 2);
+    CHECK(c.out.find("start is in collision: body") != std::string::npos);
+    CHECK(c.out.find("box mover") != std::string::npos);
+
+    const std::string broken = write("broken.qs", "world plane { bounds (0, 0) }\nrobot");
+    CHECK(run(broken).status == 2);
+    CHECK(run(qs + " --checker gpu").status == 2);
+    CHECK(run(qs + " --seed minus-one").status == 2);
+}
+
+TEST_CASE("not solved within the limits: exit 1, the file says so") {
+    const std::string qs = write("stuck.qs", kStuck);
+    const std::string out = (scratch() / "stuck.json").string();
+    Run r = run(qs + " --iterations 3000 --out " + out);
+    INFO(r.out);
+    CHECK(r.status == 1);
+    CHECK(r.out.find("not solved") != std::string::npos);
+    const auto j = read_json(out);
+    CHECK(j["solved"] == false);
+    CHECK(j["stop"] == "iterations");
+    CHECK(j["path"].empty());
+}
+
+TEST_CASE("SIGINT: exit 130 and no output file") {
+    const std::string qs = write("stuck.qs", kStuck);
+    const std::string out = (scratch() / "int.json").string();
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+        ::execl(QS_QSPLAN, QS_QSPLAN, qs.c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+    }
+    // Signal once the handlers are in place (Linux: SIGINT's bit in SigCgt), then a little later
+    // so that planning has begun; a slow start (sanitizers, a loaded machine) cannot race it.
+    for (int i = 0; i < 1000 && !catches_sigint(pid); ++i) ::usleep(10 * 1000);
+    ::usleep(200 * 1000);
+    ::kill(pid, SIGINT);
+    int status = 0;
+    REQUIRE(::waitpid(pid, &status, 0) == pid);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 130);
+    CHECK_FALSE(fs::exists(out));
+}

@@ -1,0 +1,118 @@
+#include "tools/bench/enumerate.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <map>
+
+#include "engine/qrrt.hpp"
+
+namespace qs::bench {
+
+namespace {
+
+BenchSequence make(const Model& model, std::string name, std::vector<std::uint16_t> levels) {
+    BenchSequence s;
+    s.name = std::move(name);
+    s.levels = std::move(levels);
+    for (const auto l : s.levels) {
+        s.level_names.push_back(model.levels[l].name);
+        s.dims.push_back(model.levels[l].dimension);
+    }
+    return s;
+}
+
+// Splits at commas outside parentheses and brackets: enumerated names hold commas, "QRRT_(2,4)".
+std::vector<std::string> split_names(std::string_view text) {
+    std::vector<std::string> out(1);
+    int depth = 0;
+    for (const char c : text) {
+        if (c == '(' || c == '[') ++depth;
+        if (c == ')' || c == ']') --depth;
+        if (c == ',' && depth == 0) out.emplace_back();
+        else out.back() += c;
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string paper_name(const Model& model, const std::vector<std::uint16_t>& levels) {
+    std::string name = "QRRT_(";
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        if (i) name += ',';
+        name += std::to_string(model.levels[levels[i]].dimension);
+    }
+    return name + ")";
+}
+
+std::vector<BenchSequence> all_sequences(const Model& model) {
+    const std::size_t J = model.levels.empty() ? 0 : model.levels.size() - 1;
+    if (model.levels.empty() || J > 20) return {};  // 2^20 sequences is past any bench
+    const auto full = static_cast<std::uint16_t>(J);
+    std::vector<std::vector<std::uint16_t>> subsets;
+    for (std::uint32_t mask = 0; mask < (1u << J); ++mask) {
+        std::vector<std::uint16_t> levels;
+        for (std::uint16_t l = 0; l < J; ++l)
+            if (mask & (1u << l)) levels.push_back(l);
+        levels.push_back(full);
+        if (!check_sequence(model, Sequence{"", levels}).empty()) continue;
+        subsets.push_back(std::move(levels));
+    }
+    std::stable_sort(subsets.begin(), subsets.end(), [](const auto& a, const auto& b) {
+        return a.size() != b.size() ? a.size() < b.size() : a < b;
+    });
+    std::map<std::string, int> uses;
+    for (const auto& s : subsets) ++uses[paper_name(model, s)];
+    std::vector<BenchSequence> out;
+    for (auto& s : subsets) {
+        std::string name = paper_name(model, s);
+        if (uses[name] > 1) {
+            name += '[';
+            for (std::size_t i = 0; i < s.size(); ++i) name += (i ? "," : "") + model.levels[s[i]].name;
+            name += ']';
+        }
+        out.push_back(make(model, std::move(name), std::move(s)));
+    }
+    return out;
+}
+
+std::vector<BenchSequence> file_sequences(const Model& model) {
+    std::vector<BenchSequence> out;
+    for (const Sequence& s : model.problem.sequences) out.push_back(make(model, s.name, s.levels));
+    return out;
+}
+
+Expected<std::vector<BenchSequence>, std::string> select_sequences(const Model& model, std::string_view spec) {
+    if (spec == "all") return all_sequences(model);
+    if (spec == "file") {
+        auto seqs = file_sequences(model);
+        if (seqs.empty()) seqs.push_back(make(model, "trivial", {static_cast<std::uint16_t>(model.levels.size() - 1)}));
+        return seqs;
+    }
+    const auto file = file_sequences(model);
+    const auto every = all_sequences(model);
+    std::vector<BenchSequence> out;
+    for (const std::string& name : split_names(spec)) {
+        if (name.empty()) return fail(std::string("--sequences: an empty name in '") + std::string(spec) + "'");
+        const auto pick = [&](const std::vector<BenchSequence>& from) -> const BenchSequence* {
+            for (const auto& s : from)
+                if (s.name == name) return &s;
+            return nullptr;
+        };
+        const BenchSequence* s = pick(file);
+        if (!s) s = pick(every);
+        if (!s && name == "trivial") s = &every.front();
+        if (!s) {
+            std::string known;
+            for (const auto& f : file) known += (known.empty() ? "" : ", ") + f.name;
+            return fail("--sequences: no sequence '" + name + "' (the file has: " +
+                        (known.empty() ? std::string("none") : known) + "; 'all' enumerates every one)");
+        }
+        for (const auto& o : out)
+            if (o.name == s->name) return fail("--sequences: '" + name + "' is listed twice");
+        out.push_back(*s);
+    }
+    return out;
+}
+
+}  // namespace qs::bench

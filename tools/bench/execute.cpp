@@ -1,0 +1,183 @@
+#include "tools/bench/execute.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/collision.hpp"
+#include "engine/fcl_checker.hpp"
+#include "engine/qrrt.hpp"
+
+extern char** environ;
+
+namespace qs::bench {
+
+struct Executor::Worker {
+    int point = -1;
+    std::unique_ptr<NativeChecker> native;
+    std::unique_ptr<FclChecker> fcl;
+};
+
+std::string ompl_sequence_name(const BenchPoint& point, const BenchSequence& seq, const std::string& planner) {
+    if (planner != "qrrt") return seq.trivial() ? "trivial" : "";
+    for (const Sequence& s : point.model.problem.sequences)
+        if (s.levels == seq.levels) return s.name;
+    return seq.trivial() ? "trivial" : "";
+}
+
+RunRecord start_record(const BenchPoint& point, const RunSpec& spec, const std::string& ompl_planner) {
+    const BenchSequence& seq = point.sequences[spec.sequence];
+    RunRecord r;
+    r.index = spec.index;
+    r.tool = to_string(spec.tool);
+    if (spec.tool == Tool::Qsplan) r.planner = "QRRT";
+    else r.planner = ompl_planner == "rrt" ? "RRT" : ompl_planner == "rrtconnect" ? "RRTConnect" : "QRRT";
+    r.assignment = point.assignment.label;
+    for (const Override& o : point.assignment.values) r.sweep.emplace_back(o.name, o.value);
+    r.sequence = seq.name;
+    r.levels = seq.level_names;
+    r.dims = seq.dims;
+    r.dof = point.model.full_level().dimension;
+    r.run = spec.run;
+    r.seed = spec.seed;
+    r.time_limit_s = point.settings.time_limit;
+    r.iteration_limit = point.settings.iteration_limit;
+    return r;
+}
+
+Executor::Executor(const std::vector<BenchPoint>& points, ExecOptions options, unsigned workers, const std::atomic<bool>& stop)
+    : points_(points), options_(std::move(options)), stop_(stop) {
+    for (unsigned i = 0; i < std::max(1u, workers); ++i) workers_.push_back(std::make_unique<Worker>());
+}
+
+Executor::~Executor() = default;
+
+std::optional<RunRecord> Executor::operator()(const RunSpec& spec, unsigned worker) {
+    if (spec.tool == Tool::Ompl) return run_ompl(spec);
+    return run_qsplan(spec, *workers_[worker % workers_.size()]);
+}
+
+std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
+    const BenchPoint& p = points_[spec.assignment];
+    if (w.point != static_cast<int>(spec.assignment)) {
+        // Runs come in sweep-point order, so a worker rebuilds its checkers about once per point.
+        w.native = std::make_unique<NativeChecker>(p.model);
+        w.fcl = std::make_unique<FclChecker>(p.model);
+        w.point = static_cast<int>(spec.assignment);
+    }
+    Settings settings = p.settings;
+    settings.seed = spec.seed;
+    const Sequence seq = p.sequences[spec.sequence].as_sequence();
+    const PlanResult res = options_.fcl_planning ? plan_qrrt(p.model, seq, settings, *w.fcl, *w.fcl, &stop_)
+                                                 : plan_qrrt(p.model, seq, settings, *w.native, *w.fcl, &stop_);
+    if (res.stop == StopReason::Interrupted) return std::nullopt;
+    RunRecord r = start_record(p, spec, options_.ompl_planner);
+    r.solved = res.solved;
+    r.stop = to_string(res.stop);
+    r.time_s = std::max(0.0, res.time_s - res.simplify_time_s);
+    r.simplify_time_s = res.simplify_time_s;
+    r.iterations = res.iterations;
+    r.collision_checks = res.collision_checks;
+    for (const LevelReport& l : res.levels) r.nodes.push_back(l.nodes);
+    r.path_length = res.solved ? res.path_length : 0.0;
+    r.waypoints = res.solved ? res.waypoints() : 0;
+    return r;
+}
+
+std::optional<RunRecord> Executor::run_ompl(const RunSpec& spec) {
+    const BenchPoint& p = points_[spec.assignment];
+    RunRecord r = start_record(p, spec, options_.ompl_planner);
+    const std::string name = ompl_sequence_name(p, p.sequences[spec.sequence], options_.ompl_planner);
+    const std::string out = options_.scratch_dir + "/ompl-" + std::to_string(spec.index) + ".json";
+    std::vector<std::string> args = {options_.ompl_bin, options_.file, "--planner", options_.ompl_planner};
+    if (options_.ompl_planner == "qrrt") {
+        args.push_back("--sequence");
+        args.push_back(name);
+    }
+    args.insert(args.end(), {"--seed", std::to_string(spec.seed), "--time", format_number(p.settings.time_limit), "--out", out});
+    for (const Override& o : options_.sets) args.insert(args.end(), {"--set", o.name + "=" + format_number(o.value)});
+    for (const Override& o : p.assignment.values) args.insert(args.end(), {"--set", o.name + "=" + format_number(o.value)});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::remove(out.c_str());
+
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    const std::string err = options_.scratch_dir + "/ompl-" + std::to_string(spec.index) + ".err";
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = -1;
+    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) {
+        r.stop = "error";
+        r.error = "cannot start " + options_.ompl_bin;
+        return r;
+    }
+    // A child that overruns its limit by far is killed, so one hung run cannot stall the bench.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(p.settings.time_limit * 2 + 30);
+    int status = 0;
+    bool killed = false;
+    for (;;) {
+        const pid_t w = waitpid(pid, &status, WNOHANG);
+        if (w == pid) break;
+        if (w < 0 && errno != EINTR) break;
+        if (stop_.load() || std::chrono::steady_clock::now() > deadline) {
+            kill(pid, stop_.load() ? SIGTERM : SIGKILL);
+            waitpid(pid, &status, 0);
+            killed = true;
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    // The child's last words on stderr say why a run failed.
+    std::string last_error;
+    {
+        std::ifstream e(err);
+        for (std::string line; std::getline(e, line);)
+            if (!line.empty()) last_error = line;
+    }
+    std::remove(err.c_str());
+    if (stop_.load()) {
+        std::remove(out.c_str());
+        return std::nullopt;
+    }
+    std::ifstream in(out);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::remove(out.c_str());
+    const auto j = nlohmann::json::parse(ss.str(), nullptr, false);
+    if (killed || j.is_discarded() || !j.is_object() || j.contains("error")) {
+        r.stop = "error";
+        r.error = killed ? "qsplan_ompl overran its time limit and was killed"
+                 : (j.is_object() && j.contains("error") && j["error"].is_string()) ? j["error"].get<std::string>()
+                 : !last_error.empty() ? last_error
+                 : "qsplan_ompl wrote no result (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+        return r;
+    }
+    r.solved = j.value("solved", false);
+    r.stop = r.solved ? "solved" : "time";
+    r.time_s = j.value("time_s", 0.0);
+    r.simplify_time_s = j.value("simplify_s", 0.0);
+    r.collision_checks = j.value("validity_checks", std::uint64_t{0});
+    if (j.contains("nodes_per_level") && j["nodes_per_level"].is_array())
+        for (const auto& n : j["nodes_per_level"])
+            if (n.is_number_unsigned()) r.nodes.push_back(n.get<std::uint64_t>());
+    r.path_length = r.solved ? j.value("path_length", 0.0) : 0.0;
+    if (r.solved && j.contains("path") && j["path"].is_array()) r.waypoints = j["path"].size();
+    return r;
+}
+
+}  // namespace qs::bench

@@ -1,0 +1,202 @@
+// Nearest-neighbour benchmark: query time of qs::NearestIndex against tree size for the level
+// kinds of the benchmark suite, with brute force for scale. Prints a markdown table.
+//   bench_nn [--max N] [--queries Q] [--workload uniform|rrt|both] [--space NAME]
+// Workloads:
+//   uniform: points and queries uniform in the level's bounds.
+//   rrt: the points are an RRT grown in half of the space (first coordinate below its midpoint:
+//     samples uniform in that half, the nearest node steered towards them by at most 5% of the
+//     space's extent), the queries uniform over the whole space, as a planner's samples are while
+//     its tree covers one side of a wall. The tree of N nodes is the first N nodes of one growth.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "engine/nearest.hpp"
+#include "engine/rng.hpp"
+#include "engine/space.hpp"
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+using Clock = std::chrono::steady_clock;
+
+struct Space {
+    const char* name;
+    qs::Metric metric;
+};
+
+qs::Metric make_metric(qs::BaseMode base, std::size_t joints) {
+    qs::Level l;
+    l.base = base;
+    if (base == qs::BaseMode::SE2) {
+        l.lower = {-5, -5, -kPi};
+        l.upper = {5, 5, kPi};
+    } else if (base == qs::BaseMode::SE3) {
+        l.lower = {-5, -5, -5, -1, -1, -1, -1};
+        l.upper = {5, 5, 5, 1, 1, 1, 1};
+    }
+    l.joint_dofs = static_cast<std::uint16_t>(joints);
+    for (std::size_t j = 0; j < joints; ++j) {
+        l.lower.push_back(-3);  // revolute limits: linear joint coordinates
+        l.upper.push_back(3);
+    }
+    l.stride = static_cast<std::uint16_t>(l.lower.size());
+    return qs::metric_for(l);
+}
+
+// Uniform in the bounds; `half` keeps the first coordinate below its midpoint.
+void sample(const qs::Metric& m, qs::Rng& rng, double* out, bool half = false) {
+    for (std::size_t k = 0; k < m.stride();) {
+        if (m.kind[k] == qs::CoordKind::Quat) {
+            const qs::Quat q = rng.quaternion();
+            out[k] = q.x; out[k + 1] = q.y; out[k + 2] = q.z; out[k + 3] = q.w;
+            k += 4;
+        } else {
+            const double hi = half && k == 0 ? 0.5 * (m.lower[k] + m.upper[k]) : m.upper[k];
+            out[k] = rng.uniform(m.lower[k], hi);
+            ++k;
+        }
+    }
+}
+
+// This thread's CPU time: on a shared machine it leaves out the time other processes run.
+double cpu_ns() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
+
+struct Totals {
+    std::uint64_t checksum = 0;
+    std::size_t mismatches = 0;
+};
+
+// Times `queries` uniform queries against the index over the first `count` points; prints a row.
+void measure(const char* space, const char* workload, const qs::Metric& m, const std::vector<double>& pts,
+             std::size_t count, const qs::NearestIndex& index, double insert_ns, std::size_t queries,
+             std::uint64_t seed, Totals& totals) {
+    const std::size_t n = m.stride();
+    qs::Rng rng(seed);
+    std::vector<double> qs_buf(queries * n);
+    for (std::size_t i = 0; i < queries; ++i) sample(m, rng, qs_buf.data() + i * n);
+    std::vector<double> per_query(queries);
+    std::vector<std::int64_t> answers(queries);
+    // Wall time per query for the median, the batch's CPU time for the mean (the timer calls,
+    // about 20 ns each, are included in both).
+    const double t_all = cpu_ns();
+    for (std::size_t i = 0; i < queries; ++i) {
+        const auto t0 = Clock::now();
+        answers[i] = index.nearest(qs_buf.data() + i * n);
+        per_query[i] = std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+    }
+    const double mean = (cpu_ns() - t_all) / static_cast<double>(queries);
+    for (auto a : answers) totals.checksum = totals.checksum * 31 + static_cast<std::uint64_t>(a);
+    std::nth_element(per_query.begin(), per_query.begin() + static_cast<std::ptrdiff_t>(queries / 2), per_query.end());
+    const double median = per_query[queries / 2];
+
+    std::string brute = "-", ratio = "-";
+    if (count <= 10000) {
+        const std::size_t bq = std::min<std::size_t>(queries, 1000);
+        const double t0 = cpu_ns();
+        for (std::size_t i = 0; i < bq; ++i)
+            if (qs::nearest_brute_force(m, pts, count, qs_buf.data() + i * n) != answers[i]) ++totals.mismatches;
+        const double bmean = (cpu_ns() - t0) / static_cast<double>(bq);
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.0f", bmean);
+        brute = buf;
+        std::snprintf(buf, sizeof buf, "%.1fx", bmean / mean);
+        ratio = buf;
+    }
+    std::printf("| %s | %s | %zu | %.0f | %.0f | %s | %s | %.0f | %.1f | %zu |\n", space, workload, count, median, mean,
+                brute.c_str(), ratio.c_str(), insert_ns,
+                static_cast<double>(index.memory_bytes()) / static_cast<double>(count), index.depth());
+    std::fflush(stdout);
+}
+
+void run_uniform(const Space& s, std::size_t max_n, std::size_t queries, Totals& totals) {
+    const qs::Metric& m = s.metric;
+    const std::size_t n = m.stride();
+    for (std::size_t count = 1000; count <= max_n; count *= 10) {
+        qs::Rng rng(42 + count);
+        std::vector<double> pts(count * n);
+        for (std::size_t i = 0; i < count; ++i) sample(m, rng, pts.data() + i * n);
+        qs::NearestIndex index(m, &pts);
+        const double t_insert = cpu_ns();
+        for (std::size_t i = 0; i < count; ++i) index.insert(static_cast<std::uint32_t>(i));
+        const double insert_ns = (cpu_ns() - t_insert) / static_cast<double>(count);
+        measure(s.name, "uniform", m, pts, count, index, insert_ns, queries, 7 + count, totals);
+    }
+}
+
+// One RRT growth to max_n nodes, measured at 10^3, 10^4, ... nodes. The insert column is the
+// growth's CPU time per node (its nearest query, steering and insert).
+void run_rrt(const Space& s, std::size_t max_n, std::size_t queries, Totals& totals) {
+    const qs::Metric& m = s.metric;
+    const std::size_t n = m.stride();
+    const double range = 0.05 * m.extent;
+    qs::Rng rng(99);
+    std::vector<double> pts;
+    pts.reserve(max_n * n);
+    pts.resize(n);
+    sample(m, rng, pts.data(), true);
+    qs::NearestIndex index(m, &pts);
+    index.insert(0);
+    std::vector<double> x(n), y(n);
+    double t0 = cpu_ns();
+    for (std::size_t count = 1000; count <= max_n; count *= 10) {
+        while (index.size() < count) {
+            sample(m, rng, x.data(), true);
+            const std::int64_t near = index.nearest(x.data());
+            const double* qn = pts.data() + static_cast<std::size_t>(near) * n;
+            const double d = qs::distance(m, qn, x.data());
+            if (!(d > 0)) continue;
+            if (d > range) qs::interpolate(m, qn, x.data(), range / d, y.data());
+            else y = x;
+            pts.insert(pts.end(), y.begin(), y.end());
+            index.insert(static_cast<std::uint32_t>(index.size()));
+        }
+        const double grow_ns = (cpu_ns() - t0) / static_cast<double>(count);
+        measure(s.name, "rrt", m, pts, count, index, grow_ns, queries, 7 + count, totals);
+        t0 = cpu_ns() - grow_ns * static_cast<double>(count);  // the next row's per-node figure spans the whole growth
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::size_t max_n = 1000000, queries = 10000;
+    std::string workload = "both", only;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (std::strcmp(argv[i], "--max") == 0) max_n = std::strtoull(argv[i + 1], nullptr, 10);
+        else if (std::strcmp(argv[i], "--queries") == 0) queries = std::strtoull(argv[i + 1], nullptr, 10);
+        else if (std::strcmp(argv[i], "--workload") == 0) workload = argv[i + 1];
+        else if (std::strcmp(argv[i], "--space") == 0) only = argv[i + 1];
+    }
+    const std::vector<Space> spaces = {
+        {"R^8", make_metric(qs::BaseMode::None, 8)},
+        {"SE(2) x R^4", make_metric(qs::BaseMode::SE2, 4)},
+        {"SE(3) x R^4", make_metric(qs::BaseMode::SE3, 4)},
+        {"SE(2) x R^1", make_metric(qs::BaseMode::SE2, 1)},  // the narrow_passage level
+    };
+
+    std::printf("| space | workload | nodes | query median (ns, wall) | query mean (ns, CPU) | brute force mean (ns, CPU) | "
+                "speed-up | insert mean (ns) | index bytes/node | depth |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    Totals totals;
+    for (const Space& s : spaces) {
+        if (!only.empty() && only != s.name) continue;
+        if (workload != "rrt") run_uniform(s, max_n, queries, totals);
+        if (workload != "uniform") run_rrt(s, max_n, queries, totals);
+    }
+    std::printf("\n(checksum %llu, brute-force mismatches %zu)\n", static_cast<unsigned long long>(totals.checksum),
+                totals.mismatches);
+    return totals.mismatches == 0 ? 0 : 1;
+}
