@@ -43,7 +43,7 @@ public:
     [[nodiscard]] std::size_t depth() const;
     void clear();
 
-    static constexpr std::uint32_t kBucket = 32;     // ids per leaf
+    static constexpr std::uint32_t kBucket = 32;     // ids per leaf (8 and 16 measured no faster)
     static constexpr std::size_t kMaxDepth = 128;    // > the balanced depth for 2^32 ids
 
 private:
