@@ -3,7 +3,6 @@
 # Their expectations are the `gen/` rows of expected.tsv. usage: generate.py DIR QSPLAN
 import os
 import random
-import shutil
 import sys
 
 out, qsplan = sys.argv[1], sys.argv[2]
@@ -30,11 +29,13 @@ def write(name, data):
         f.write(data)
 
 
-# Empty, binary and text-with-NUL files; the qsplan executable itself as input.
+# Empty, binary and text-with-NUL files; UTF-16 text; the qsplan executable itself as input (its
+# first MiB: a sanitizer build's executable is larger than the 16 MiB a .qs file may have).
 write("empty.qs", "")
 write("binary.qs", random.Random(1).randbytes(4096))
 write("nul_byte.qs", BASE.replace("size (0.2, 1)", "size (0.2,\0 1)").encode())
-shutil.copyfile(qsplan, os.path.join(out, "elf.qs"))
+with open(qsplan, "rb") as f:
+    write("elf.qs", f.read(1 << 20))
 write("utf16.qs", BASE.encode("utf-16"))
 
 # 100 MB (sparse: the size is what matters, and what the front end must check before reading).

@@ -40,7 +40,10 @@ std::string joint_name(const Model& model, std::size_t coordinate) {
     const Chain& c = model.chain;
     for (std::size_t j = 0; j < c.links(); ++j)
         if (c.joint_coordinate[j] == static_cast<std::int16_t>(coordinate)) return c.link_name[j];
-    return "#" + std::to_string(coordinate);
+    // Appended, not `"#" + std::to_string(...)`: that trips a GCC 12 -Wrestrict false positive.
+    std::string name = "#";
+    name += std::to_string(coordinate);
+    return name;
 }
 
 // Bounds over storage coordinates [first, first + n) of the level.
