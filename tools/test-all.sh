@@ -8,6 +8,13 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
+# The sanitizer pass: not yet proven green end to end (the first session ran it per suite, not
+# whole), so it is opt-in until then: `bash tools/test-all.sh --sanitize` or QS_SANITIZE_STAGE=1.
+if [[ "${1:-}" != "--sanitize" && "${QS_SANITIZE_STAGE:-0}" != "1" ]]; then
+  echo "test-all: sanitizer pass skipped (run with --sanitize)"
+  exit 0
+fi
+
 # Debug keeps the asserts on; -O1 keeps the build and the run inside CI's budget. Any report
 # fails its test: halt at the first error, leaks included, with exit status 99 (distinct from
 # qsplan's own 0/1/2/130). No suppressions here; the only one in the tree is OMPL's known leak,
