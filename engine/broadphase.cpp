@@ -125,4 +125,33 @@ Grid::Grid(std::span<const Aabb> boxes, bool planar, double cells_per_item)
     }
 }
 
+AxisMasks::AxisMasks(std::span<const Aabb> boxes, int axes)
+    : axes_(axes), words_(static_cast<std::uint32_t>(std::max<std::size_t>(1, (boxes.size() + 63) / 64))),
+      size_(boxes.size()) {
+    starts_.assign(std::size_t{3} * kBins * words_, 0);
+    ends_.assign(std::size_t{3} * kBins * words_, 0);
+    all_.assign(words_, 0);
+    if (boxes.empty()) return;
+    Aabb all = boxes[0];
+    for (const Aabb& b : boxes) all = merge(all, b);
+    const double alo[3] = {all.lo.x, all.lo.y, all.lo.z}, ahi[3] = {all.hi.x, all.hi.y, all.hi.z};
+    for (int a = 0; a < 3; ++a) {
+        lo_[a] = alo[a];
+        const double ext = ahi[a] - alo[a];
+        inv_[a] = ext > 0 && std::isfinite(ext) ? kBins / ext : 0;
+    }
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        const std::size_t w = i / 64;
+        const std::uint64_t bit = std::uint64_t{1} << (i % 64);
+        all_[w] |= bit;
+        const double blo[3] = {boxes[i].lo.x, boxes[i].lo.y, boxes[i].lo.z};
+        const double bhi[3] = {boxes[i].hi.x, boxes[i].hi.y, boxes[i].hi.z};
+        for (int a = 0; a < 3; ++a) {
+            const std::uint32_t first = bin(blo[a], a), last = bin(bhi[a], a);
+            for (std::uint32_t b = first; b < kBins; ++b) starts_[(a * kBins + b) * words_ + w] |= bit;
+            for (std::uint32_t b = 0; b <= last; ++b) ends_[(a * kBins + b) * words_ + w] |= bit;
+        }
+    }
+}
+
 }  // namespace qs

@@ -6,6 +6,9 @@
 //         queried with a caller-owned stamp per item so that an item met in several cells is
 //         tested once. The checker uses the grid: a body's box meets few cells and a cell holds
 //         few items, where the tree costs a dozen node tests per body.
+//   AxisMasks: for up to 256 items, per axis and bin, bit masks of the items that start at or
+//         before the bin and of those that end at or after it; a query ANDs four masks per axis
+//         (no cells, no stamps). The checker uses it below 256 obstacles.
 #include <algorithm>
 #include <cstdint>
 #include <span>
@@ -135,6 +138,69 @@ private:
     std::vector<std::uint32_t> start_;  // cells + 1 offsets into items_
     std::vector<std::uint32_t> items_;
     std::vector<Aabb> boxes_;
+};
+
+class AxisMasks {
+public:
+    static constexpr std::size_t kMaxItems = 256;
+    static constexpr std::uint32_t kBins = 64;
+
+    AxisMasks() = default;
+    // `axes` 2: leave z out (a planar scene, where every box spans z = 0); the candidates are
+    // then a larger superset, never a smaller one. At most kMaxItems boxes.
+    AxisMasks(std::span<const Aabb> boxes, int axes);
+
+    // Calls hit(item), in increasing item order, for a superset of the items whose box overlaps
+    // `query` (every one whose box does), until hit returns true; returns whether it did. The
+    // caller tests the box itself.
+    template <class Hit>
+    bool any(const Aabb& query, Hit&& hit) const {
+        return axes_ == 2 ? any_impl<2>(query, hit) : any_impl<3>(query, hit);
+    }
+
+    [[nodiscard]] std::size_t size() const { return size_; }
+
+private:
+    // Monotone in v (the superset argument needs only that); std::max(0.0, NaN) is 0. The
+    // clamps are branches (GCC emits no maxsd without -ffinite-math-only), rarely taken: bodies
+    // mostly lie within the obstacles' extent.
+    [[nodiscard]] std::uint32_t bin(double v, int axis) const {
+        const double c = std::min(std::max(0.0, (v - lo_[axis]) * inv_[axis]), double{kBins - 1});
+        return static_cast<std::uint32_t>(c);
+    }
+
+    template <int kAxes, class Hit>
+    bool any_impl(const Aabb& query, Hit& hit) const {
+        const double lo[3] = {query.lo.x, query.lo.y, query.lo.z}, hi[3] = {query.hi.x, query.hi.y, query.hi.z};
+        const std::uint64_t* starts = starts_.data();
+        const std::uint64_t* ends = ends_.data();
+        if (words_ == 1) {
+            std::uint64_t m = all_[0];
+            for (int a = 0; a < kAxes; ++a) m &= starts[a * kBins + bin(hi[a], a)] & ends[a * kBins + bin(lo[a], a)];
+            for (; m; m &= m - 1)
+                if (hit(static_cast<std::uint32_t>(__builtin_ctzll(m)))) return true;
+            return false;
+        }
+        std::uint64_t m[kMaxItems / 64];
+        for (std::uint32_t w = 0; w < words_; ++w) m[w] = all_[w];
+        for (int a = 0; a < kAxes; ++a) {
+            const std::uint64_t* s = starts + (a * kBins + bin(hi[a], a)) * words_;
+            const std::uint64_t* e = ends + (a * kBins + bin(lo[a], a)) * words_;
+            for (std::uint32_t w = 0; w < words_; ++w) m[w] &= s[w] & e[w];
+        }
+        for (std::uint32_t w = 0; w < words_; ++w)
+            for (std::uint64_t b = m[w]; b; b &= b - 1)
+                if (hit(static_cast<std::uint32_t>(w * 64 + __builtin_ctzll(b)))) return true;
+        return false;
+    }
+
+    int axes_ = 0;
+    std::uint32_t words_ = 1;
+    std::size_t size_ = 0;
+    double lo_[3] = {0, 0, 0}, inv_[3] = {0, 0, 0};
+    // [axis][bin][word]: items whose box starts in a bin <= this one / ends in a bin >= it.
+    std::vector<std::uint64_t> starts_, ends_;
+    std::vector<std::uint64_t> all_;  // every item (masks out the unused bits of the last word)
 };
 
 }  // namespace qs

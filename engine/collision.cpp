@@ -27,10 +27,12 @@ namespace {
             {std::max(s.a.x, s.b.x) + r, std::max(s.a.y, s.b.y) + r, std::max(s.a.z, s.b.z) + r}};
 }
 
-// At most this many obstacles: scan them linearly (SoA boxes) instead of querying the grid
-// (callgrind, kuka_iiwa.qs with 15 obstacles: 4595 instructions per query scanning, 5138 with
-// the grid, whose cell arithmetic and stamps cost ~225 per body).
-constexpr std::size_t kLinearObstacles = 16;
+// A body's obstacle candidates: up to kLinearObstacles a short-circuit scan over the SoA boxes
+// (most fail on x already); up to kMaskObstacles per-axis bit masks (callgrind on kuka_iiwa.qs,
+// 15 obstacles: the scan took a third of the query); beyond, the grid (on spatial_snake.qs, 100
+// obstacles, two-word masks gave looser candidate sets and cost 9% more per query).
+constexpr std::size_t kLinearObstacles = 8;
+constexpr std::size_t kMaskObstacles = 64;
 // At most this many: the reach-ball test (a scan over every obstacle box per test).
 constexpr std::size_t kBallObstacles = 24;
 
@@ -41,7 +43,9 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 struct NativeChecker::Impl {
     std::vector<np::Shape> obstacles;  // boxes, then spheres, then capsules (Contact numbering)
     Grid grid;
-    bool linear = false;  // few obstacles: linear scan over the SoA boxes below
+    AxisMasks masks;
+    bool linear = false;     // few obstacles: linear scan over the SoA boxes below
+    bool use_masks = false;  // else up to kMaskObstacles: bit masks, not the grid
     bool ball = false;    // few enough obstacles for the reach-ball test
     bool planar = false;  // a plane world whose geometry is verified to lie at z = 0
     bool planar_fk = false;  // and a chain that stays in it, with disk and capsule bodies only
@@ -55,6 +59,8 @@ struct NativeChecker::Impl {
     std::vector<std::int8_t> fixed_base_clear;  // per level: -1 unknown, 0 no, 1 yes
     // Obstacle boxes as structure of arrays, for the linear scan and the reach test.
     std::vector<double> olx, oly, olz, ohx, ohy, ohz;
+    std::vector<std::uint8_t> aligned;  // per obstacle: a box whose rotation is the identity
+    std::vector<double> box_outer, box_inner;  // per obstacle box: np::box_outer_radius, box_inner_radius
     // Scratch for one configuration, sized once for the largest level.
     Grid::Scratch grid_scratch;
     std::vector<Pose> frames;
@@ -63,6 +69,7 @@ struct NativeChecker::Impl {
     std::vector<Aabb> body_box;
     std::vector<Pose> local;          // body frames in their link frames
     std::vector<Vec3> local_a, local_b;  // capsule ends / sphere centre in the link frame
+    std::vector<std::int8_t> sparse_a, sparse_b;  // their sparsity (kinematics.hpp)
     // reach[level][j]: an upper bound on the distance from frame j's origin to any point of the
     // level's bodies on frames >= j (negative: there are none). If the ball of that radius
     // misses every obstacle box, no later body can hit an obstacle.
@@ -95,16 +102,26 @@ struct NativeChecker::Impl {
             ohy.push_back(boxes[i].hi.y);
             ohz.push_back(boxes[i].hi.z);
         }
+        for (const np::Shape& ob : obstacles) {
+            const double* r = ob.pose.rot.m;
+            aligned.push_back(ob.kind == ShapeKind::Box && r[0] == 1 && r[1] == 0 && r[3] == 0 && r[4] == 1);
+            box_outer.push_back(np::box_outer_radius(ob.half));
+            box_inner.push_back(np::box_inner_radius(ob.half));
+        }
         linear = obstacles.size() <= kLinearObstacles;
+        use_masks = !linear && obstacles.size() <= kMaskObstacles;
         ball = obstacles.size() <= kBallObstacles;
         planar = m.world == WorldKind::Plane;
         for (const np::Shape& ob : obstacles)
             planar = planar && (ob.kind == ShapeKind::Box ? flat(ob.pose) : ob.a.z == 0 && ob.b.z == 0);
+        if (use_masks) masks = AxisMasks(boxes, planar ? 2 : 3);
         fixed_base_clear.assign(m.levels.size(), -1);
         ball_stats.assign(m.levels.size(), {});
         frames2.resize(m.chain.links() + 1);
-        grid = Grid(boxes, m.world == WorldKind::Plane);
-        grid_scratch = grid.make_scratch();
+        if (!linear && !use_masks) {
+            grid = Grid(boxes, m.world == WorldKind::Plane);
+            grid_scratch = grid.make_scratch();
+        }
         frames.resize(m.chain.links() + 1);
         steps = link_steps(m.chain);
         const Bodies& b = m.bodies;
@@ -119,6 +136,8 @@ struct NativeChecker::Impl {
             body[i] = np::make_shape(b.kind[i], b.local[i], b.half[i], b.radius[i]);
             local_a[i] = body[i].a;
             local_b[i] = body[i].b;
+            sparse_a.push_back(sparsity(local_a[i]));
+            sparse_b.push_back(sparsity(local_b[i]));
             extent[i] = b.kind[i] == ShapeKind::Box ? norm(b.local[i].pos) + norm(b.half[i])
                                                     : std::max(norm(local_a[i]), norm(local_b[i])) + b.radius[i];
         }
@@ -184,8 +203,8 @@ struct NativeChecker::Impl {
         if (s.kind == ShapeKind::Box) {
             s.pose = frame * local[i];
         } else {
-            s.a = frame * local_a[i];
-            s.b = s.kind == ShapeKind::Capsule ? frame * local_b[i] : s.a;
+            s.a = rotate_sparse(frame.rot, local_a[i], sparse_a[i]) + frame.pos;
+            s.b = s.kind == ShapeKind::Capsule ? rotate_sparse(frame.rot, local_b[i], sparse_b[i]) + frame.pos : s.a;
         }
         body_box[i] = bounds(s);
     }
@@ -196,15 +215,16 @@ struct NativeChecker::Impl {
     [[gnu::always_inline]] bool overlap(const np::Shape& s, std::size_t k) const {
         const np::Shape& o = obstacles[k];
         if (planar && s.kind != ShapeKind::Box && o.kind == ShapeKind::Box && s.a.z == 0 && s.b.z == 0)
-            return np::segment_box_within_planar(s.a, s.b, o.pose, o.half, s.radius);
+            return aligned[k] ? np::segment_box_within_planar<true>(s.a, s.b, o.pose, o.half, s.radius)
+                              : np::segment_box_within_planar(s.a, s.b, o.pose, o.half, s.radius);
+        if (o.kind == ShapeKind::Box && s.kind != ShapeKind::Box)
+            return np::segment_box_within_radii(s.a, s.b, o.pose, o.half, s.radius, box_outer[k], box_inner[k]);
         return np::overlap(s, o);
     }
 
     // Planar counterparts of next_frame and place_body (see collide_impl).
     [[gnu::always_inline]] static void next_frame2(const LinkStep& st, const Frame2& p, const double* joints, Frame2& o) {
-        const Vec3 n = st.next.pos;
-        o.x = (p.m0 * n.x + p.m1 * n.y) + p.x;
-        o.y = (p.m3 * n.x + p.m4 * n.y) + p.y;
+        place2(p, st.next.pos, st.next_sparsity, o.x, o.y);
         if (st.next_rotates) {
             const double* b = st.next.rot.m;
             o.m0 = p.m0 * b[0] + p.m1 * b[3];
@@ -224,16 +244,23 @@ struct NativeChecker::Impl {
         o.m4 = cs * b1 - sn * a1;
     }
 
+    // f * v (x, y) for v of the given sparsity (kinematics.hpp): the full expression's values.
+    [[gnu::always_inline]] static void place2(const Frame2& f, Vec3 v, std::int8_t kind, double& x, double& y) {
+        switch (kind) {
+            case 0: x = f.m0 * v.x + f.x, y = f.m3 * v.x + f.y; break;
+            case 1: x = f.m1 * v.y + f.x, y = f.m4 * v.y + f.y; break;
+            case 2:
+            case 3: x = f.x, y = f.y; break;  // z does not enter the 2x2 block
+            default: x = (f.m0 * v.x + f.m1 * v.y) + f.x, y = (f.m3 * v.x + f.m4 * v.y) + f.y; break;
+        }
+    }
+
     [[gnu::always_inline]] void place_body2(std::uint32_t i, const Frame2& f) {
         np::Shape& s = body[i];
-        const Vec3 la = local_a[i];
-        s.a = {(f.m0 * la.x + f.m1 * la.y) + f.x, (f.m3 * la.x + f.m4 * la.y) + f.y, 0};
-        if (s.kind == ShapeKind::Capsule) {
-            const Vec3 lb = local_b[i];
-            s.b = {(f.m0 * lb.x + f.m1 * lb.y) + f.x, (f.m3 * lb.x + f.m4 * lb.y) + f.y, 0};
-        } else {
-            s.b = s.a;
-        }
+        s.a.z = s.b.z = 0;
+        place2(f, local_a[i], sparse_a[i], s.a.x, s.a.y);
+        if (s.kind == ShapeKind::Capsule) place2(f, local_b[i], sparse_b[i], s.b.x, s.b.y);
+        else s.b = s.a;
         body_box[i] = bounds(s);
     }
 
@@ -242,8 +269,6 @@ struct NativeChecker::Impl {
         const np::Shape& s = body[i];
         const Aabb& q = body_box[i];
         if (linear) {
-            // Short-circuit box cull: most obstacles fail on x already. (A branch-free mask over
-            // all of them cost more instructions: GCC does not vectorise it at -O3 for x86-64.)
             const std::size_t n = olx.size();
             for (std::size_t k = 0; k < n; ++k)
                 if (olx[k] <= q.hi.x && q.lo.x <= ohx[k] && oly[k] <= q.hi.y && q.lo.y <= ohy[k] &&
@@ -252,12 +277,32 @@ struct NativeChecker::Impl {
             return kNone;
         }
         std::uint32_t which = kNone;
+        if (use_masks) {
+            // The masks' candidates in increasing order, each box tested as the scan over all
+            // of them did: the same first obstacle.
+            (void)masks.any(q, [&](std::uint32_t k) {
+                if (!(olx[k] <= q.hi.x && q.lo.x <= ohx[k] && oly[k] <= q.hi.y && q.lo.y <= ohy[k] &&
+                      olz[k] <= q.hi.z && q.lo.z <= ohz[k] && overlap(s, k)))
+                    return false;
+                which = k;
+                return true;
+            });
+            return which;
+        }
         (void)grid.any(q, grid_scratch, [&](std::uint32_t k) {
             if (!overlap(s, k)) return false;
             which = k;
             return true;
         });
         return which;
+    }
+
+    // Whether the level takes the planar path (the fixed base pose is read per call: callers
+    // may move it between queries).
+    bool planar_path(const Model& m, std::size_t level_index) const {
+        const Level& l = m.levels[level_index];
+        return planar_fk && (l.base != BaseMode::None || flat(m.chain.base_pose)) && l.base != BaseMode::R3 &&
+               l.base != BaseMode::SE3;
     }
 
     // Forward kinematics fused with the obstacle test: each link frame is computed when its
@@ -267,11 +312,16 @@ struct NativeChecker::Impl {
     // follow once every body is placed. Returns whether configuration q collides.
     template <bool kWantContact>
     bool collide(const Model& m, std::size_t level_index, const double* q, Contact* contact) {
-        const Level& l = m.levels[level_index];
-        if (planar_fk && (l.base != BaseMode::None || flat(m.chain.base_pose)) &&
-            l.base != BaseMode::R3 && l.base != BaseMode::SE3)
-            return collide_impl<kWantContact, true>(m, level_index, q, contact);
+        if (planar_path(m, level_index)) return collide_impl<kWantContact, true>(m, level_index, q, contact);
         return collide_impl<kWantContact, false>(m, level_index, q, contact);
+    }
+
+    // The first colliding configuration of a batch, or -1; the path is chosen once per batch.
+    template <bool kPlanar>
+    std::int64_t first(const Model& m, std::size_t level_index, const double* q, std::size_t count, std::size_t stride) {
+        for (std::size_t c = 0; c < count; ++c)
+            if (collide_impl<false, kPlanar>(m, level_index, q + c * stride, nullptr)) return static_cast<std::int64_t>(c);
+        return -1;
     }
 
     // A pose that keeps the plane z = 0 in place (a rotation about z, no z offset).
@@ -381,14 +431,11 @@ std::int64_t NativeChecker::first_collision(std::size_t level, std::span<const d
     const std::size_t stride = l.stride;
     // A level without coordinates has exactly one configuration.
     const std::size_t count = stride ? configs.size() / stride : 1;
-    for (std::size_t c = 0; c < count; ++c) {
-        if (impl_->collide<false>(*model_, level, configs.data() + c * stride, nullptr)) {
-            checks_ += c + 1;
-            return static_cast<std::int64_t>(c);
-        }
-    }
-    checks_ += count;
-    return -1;
+    const std::int64_t hit = impl_->planar_path(*model_, level)
+                                 ? impl_->first<true>(*model_, level, configs.data(), count, stride)
+                                 : impl_->first<false>(*model_, level, configs.data(), count, stride);
+    checks_ += hit < 0 ? count : static_cast<std::size_t>(hit) + 1;
+    return hit;
 }
 
 std::optional<Contact> NativeChecker::find_contact(std::size_t level, const double* q) {

@@ -28,6 +28,7 @@ LinkStep link_step(const Chain& chain, std::size_t j) {
     LinkStep st;
     st.next = j == 1 ? chain.base_next : chain.next[j - 2];
     st.next_rotates = !is_identity(st.next.rot);
+    st.next_sparsity = sparsity(st.next.pos);
     st.coordinate = chain.joint_coordinate[j - 1];
     if (st.coordinate < 0) return st;
     const Vec3 a = chain.joint_axis[j - 1];

@@ -17,11 +17,33 @@ namespace qs {
 // Where the joint coordinates start in a configuration: the size of its base part.
 [[nodiscard]] std::size_t joint_offset(BaseMode mode);
 
+// Which coordinates of v can be non-zero: 0, 1, 2 only that one, 3 none, -1 any. Link offsets
+// and body end points usually lie on one axis of their frame.
+[[nodiscard]] inline std::int8_t sparsity(Vec3 v) {
+    const int n = (v.x != 0) + (v.y != 0) + (v.z != 0);
+    if (n == 0) return 3;
+    if (n > 1) return -1;
+    return static_cast<std::int8_t>(v.x != 0 ? 0 : (v.y != 0 ? 1 : 2));
+}
+
+// r * v for v of that sparsity: the full product's value (the dropped terms are products with
+// exact zeros; at most the sign of a zero result differs), in a third of the operations.
+[[gnu::always_inline]] inline Vec3 rotate_sparse(const Mat3& r, Vec3 v, std::int8_t kind) {
+    switch (kind) {
+        case 0: return {r.m[0] * v.x, r.m[3] * v.x, r.m[6] * v.x};
+        case 1: return {r.m[1] * v.y, r.m[4] * v.y, r.m[7] * v.y};
+        case 2: return {r.m[2] * v.z, r.m[5] * v.z, r.m[8] * v.z};
+        case 3: return {0, 0, 0};
+        default: return r * v;
+    }
+}
+
 // One link's step, precomputed from the chain: T_j = T_{j-1} * next_{j-1} * R(axis_j, q_j).
 // Rotations about a coordinate axis (the usual case) touch two columns only.
 struct LinkStep {
     Pose next;                 // next_{j-1} (base_next for link 1)
     bool next_rotates = false; // next.rot is not the identity
+    std::int8_t next_sparsity = -1;  // sparsity(next.pos)
     std::int8_t axis = -1;     // 0, 1, 2: about +-x, +-y, +-z; 3: a general axis; -1: fixed joint
     double sign = 1;           // for axis 0..2
     Vec3 direction;            // for axis 3
@@ -45,7 +67,10 @@ struct LinkStep {
     constexpr double kTwoOverPi = 0.63661977236758134308;
     constexpr double kHalfPiHi = 1.57079632673412561417;    // 33 significant bits
     constexpr double kHalfPiLo = 6.07710050650619224932e-11;  // pi/2 - kHalfPiHi
-    const double k = std::nearbyint(angle * kTwoOverPi);
+    // Adding and subtracting 1.5 * 2^52 rounds to the nearest integer, ties to even: nearbyint's
+    // result in the default rounding mode (|k| <= 8 here), without the library call.
+    constexpr double kRound = 6755399441055744.0;
+    const double k = (angle * kTwoOverPi + kRound) - kRound;
     const double r = (angle - k * kHalfPiHi) - k * kHalfPiLo;
     const double r2 = r * r;
     // Taylor series to r^15 and r^16: the remainder is below 5e-17 on [-pi/4, pi/4].
@@ -62,30 +87,37 @@ struct LinkStep {
 
 namespace detail {
 // m <- m * R(e_K, angle): columns U = K+1, V = K+2 (cyclic) turn by the angle.
+// out <- p * R(e_K, angle) (out may be p).
 template <int K>
-[[gnu::always_inline]] inline void rotate_columns(Mat3& r, double angle) {
+[[gnu::always_inline]] inline void rotate_columns(const Mat3& p, Mat3& out, double angle) {
     constexpr int u = (K + 1) % 3, v = (K + 2) % 3;
     double s = 0, c = 1;
     sin_cos(angle, s, c);
     for (int i = 0; i < 3; ++i) {
-        const double a = r.m[3 * i + u], b = r.m[3 * i + v];
-        r.m[3 * i + u] = c * a + s * b;
-        r.m[3 * i + v] = c * b - s * a;
+        const double a = p.m[3 * i + u], b = p.m[3 * i + v];
+        out.m[3 * i + K] = p.m[3 * i + K];
+        out.m[3 * i + u] = c * a + s * b;
+        out.m[3 * i + v] = c * b - s * a;
     }
 }
 }  // namespace detail
 
 // Frame of link j from frame j - 1 and the joint coordinates (the configuration after its base).
 [[gnu::always_inline]] inline void next_frame(const LinkStep& st, const Pose& previous, const double* joints, Pose& out) {
-    out.pos = previous.rot * st.next.pos + previous.pos;
-    out.rot = st.next_rotates ? previous.rot * st.next.rot : previous.rot;
-    if (st.axis < 0) return;
+    out.pos = rotate_sparse(previous.rot, st.next.pos, st.next_sparsity) + previous.pos;
+    if (st.next_rotates) out.rot = previous.rot * st.next.rot;
+    // Without a `next` rotation the joint turns the previous frame's columns straight into out.
+    const Mat3& from = st.next_rotates ? out.rot : previous.rot;
+    if (st.axis < 0) {
+        if (!st.next_rotates) out.rot = previous.rot;
+        return;
+    }
     const double q = joints[st.coordinate];
     switch (st.axis) {
-        case 0: detail::rotate_columns<0>(out.rot, st.sign * q); break;
-        case 1: detail::rotate_columns<1>(out.rot, st.sign * q); break;
-        case 2: detail::rotate_columns<2>(out.rot, st.sign * q); break;
-        default: out.rot = out.rot * axis_angle(st.direction, q); break;
+        case 0: detail::rotate_columns<0>(from, out.rot, st.sign * q); break;
+        case 1: detail::rotate_columns<1>(from, out.rot, st.sign * q); break;
+        case 2: detail::rotate_columns<2>(from, out.rot, st.sign * q); break;
+        default: out.rot = from * axis_angle(st.direction, q); break;
     }
 }
 

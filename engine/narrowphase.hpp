@@ -139,13 +139,20 @@ inline double segment_box_sq(Vec3 a, Vec3 b, const Pose& box, Vec3 h) {
 // a relative 1e-12 and the exact test decides the rest.
 inline constexpr double kSlack = 1 + 1e-12;
 
-inline bool segment_box_within(Vec3 a, Vec3 b, const Pose& box, Vec3 h, double limit) {
+// The box's circumscribed and inscribed radii as segment_box_within computes them (so a caller
+// may compute them once per box and get the same verdicts).
+inline double box_outer_radius(Vec3 h) { return std::sqrt(dot(h, h)); }
+inline double box_inner_radius(Vec3 h) { return std::min({h.x, h.y, h.z}); }
+
+// segment_box_within with the box's radii given (box_outer_radius, box_inner_radius).
+inline bool segment_box_within_radii(Vec3 a, Vec3 b, const Pose& box, Vec3 h, double limit, double h_outer,
+                                     double h_inner) {
     // Exact shortcuts through the box's circumscribed and inscribed spheres: most candidate
     // pairs from the broad phase are decided here without the piecewise minimisation.
     const double c2 = point_segment_sq(box.pos, a, b);
-    const double outer = (limit + std::sqrt(dot(h, h))) * kSlack;
+    const double outer = (limit + h_outer) * kSlack;
     if (c2 > outer * outer) return false;
-    const double inner = (limit + std::min({h.x, h.y, h.z})) / kSlack;
+    const double inner = (limit + h_inner) / kSlack;
     if (c2 <= inner * inner) return true;
     // Both ends beyond one slab plane by more than the radius: apart. One end within the radius:
     // touching. Cheap and exact, they leave the piecewise minimisation the few grazing pairs.
@@ -159,15 +166,21 @@ inline bool segment_box_within(Vec3 a, Vec3 b, const Pose& box, Vec3 h, double l
     return local_segment_box_sq<true>(la, lb, h, l2) <= l2;
 }
 
+inline bool segment_box_within(Vec3 a, Vec3 b, const Pose& box, Vec3 h, double limit) {
+    return segment_box_within_radii(a, b, box, h, limit, box_outer_radius(h), box_inner_radius(h));
+}
+
 // segment_box_within for a plane scene: the segment at z = 0, the box centred at z = 0, turned
 // about z, with |h.z| > limit. The 3D routine's z terms are exact zeros there, so the verdict is
-// the same; the shortcuts use the box's 2D circumscribed and inscribed circles.
+// the same. kAligned: the box is not turned (its 2x2 block is the identity), so the products
+// with 1 and 0 that take a point into its frame are left out (the same values).
+template <bool kAligned = false>
 inline bool segment_box_within_planar(Vec3 a, Vec3 b, const Pose& box, Vec3 h, double limit) {
     const double* m = box.rot.m;
     const double ax = a.x - box.pos.x, ay = a.y - box.pos.y, bx = b.x - box.pos.x, by = b.y - box.pos.y;
     // Box-frame coordinates (the transpose of the rotation's upper 2x2 block).
-    const double pax = m[0] * ax + m[3] * ay, pay = m[1] * ax + m[4] * ay;
-    const double pbx = m[0] * bx + m[3] * by, pby = m[1] * bx + m[4] * by;
+    const double pax = kAligned ? ax : m[0] * ax + m[3] * ay, pay = kAligned ? ay : m[1] * ax + m[4] * ay;
+    const double pbx = kAligned ? bx : m[0] * bx + m[3] * by, pby = kAligned ? by : m[1] * bx + m[4] * by;
     const double gx = (h.x + limit) * kSlack, gy = (h.y + limit) * kSlack;
     if (std::min(pax, pbx) > gx || std::max(pax, pbx) < -gx || std::min(pay, pby) > gy || std::max(pay, pby) < -gy)
         return false;

@@ -312,6 +312,56 @@ TEST_CASE("BVH query equals brute force over 5000 random obstacles") {
     CHECK(total > 100);
 }
 
+TEST_CASE("axis masks: a superset of the overlapping boxes, in increasing order, 1 to 256 boxes") {
+    for (const std::size_t n : {1u, 15u, 64u, 65u, 100u, 256u})
+        for (const int axes : {2, 3}) {
+            std::mt19937_64 rng(23 + n + static_cast<std::size_t>(axes));
+            std::uniform_real_distribution<double> u(-5, 5), s(0.01, 1.5);
+            std::vector<Aabb> boxes(n);
+            for (auto& b : boxes) {
+                const Vec3 c{u(rng), u(rng), axes == 2 ? 0.0 : u(rng)};
+                const Vec3 e{s(rng), s(rng), axes == 2 ? 0.5 : s(rng)};
+                b = {c - e, c + e};
+            }
+            const AxisMasks masks(boxes, axes);
+            std::size_t overlapping = 0, candidates = 0;
+            for (int k = 0; k < 3000; ++k) {
+                // Queries inside, around and far outside the boxes' extent.
+                const double spread = k % 3 == 0 ? 20.0 : 1.0;
+                const Vec3 c{spread * u(rng), spread * u(rng), axes == 2 ? 0.0 : spread * u(rng)};
+                const Vec3 e{s(rng), s(rng), s(rng)};
+                const Aabb q{c - e, c + e};
+                std::vector<std::uint32_t> got;
+                (void)masks.any(q, [&](std::uint32_t i) {
+                    got.push_back(i);
+                    return false;
+                });
+                CHECK(std::is_sorted(got.begin(), got.end()));
+                CHECK(std::adjacent_find(got.begin(), got.end()) == got.end());
+                for (std::uint32_t i = 0; i < n; ++i)
+                    if (overlaps(boxes[i], q)) {
+                        ++overlapping;
+                        CHECK(std::binary_search(got.begin(), got.end(), i));
+                    }
+                for (const std::uint32_t i : got) CHECK(i < n);
+                candidates += got.size();
+                // Early exit: the first candidate that the caller accepts ends the query.
+                int calls = 0;
+                const bool any = masks.any(q, [&](std::uint32_t) { return ++calls, true; });
+                CHECK(any == !got.empty());
+                CHECK(calls == (got.empty() ? 0 : 1));
+            }
+            CHECK(overlapping > 0);
+            // A superset, but a useful one: at most a few times the true overlaps, plus a little.
+            CHECK(candidates <= 4 * overlapping + 3000);
+        }
+    // NaN coordinates take no bin out of range.
+    const std::vector<Aabb> one = {{{0, 0, 0}, {1, 1, 1}}};
+    const AxisMasks masks(one, 3);
+    const Aabb nan{{NAN, NAN, NAN}, {NAN, NAN, NAN}};
+    (void)masks.any(nan, [](std::uint32_t i) { CHECK(i == 0); return false; });
+}
+
 TEST_CASE("grid query equals brute force over 5000 random obstacles, planar and spatial") {
     for (const bool planar : {false, true}) {
         std::mt19937_64 rng(planar ? 17 : 19);
@@ -490,6 +540,10 @@ TEST_CASE("planar capsule-box fast path gives the verdicts of the 3D routine") {
         const bool want = np::segment_box_within(a, e, b.pose, b.half, radius);
         CHECK(np::segment_box_within_planar(a, e, b.pose, b.half, radius) == want);
         (want ? hits : misses)++;
+        // The unturned-box variant against the 3D routine on the same box, not turned.
+        const np::Shape straight = box(b.pose.pos, b.half);
+        CHECK(np::segment_box_within_planar<true>(a, e, straight.pose, straight.half, radius) ==
+              np::segment_box_within(a, e, straight.pose, straight.half, radius));
     }
     CHECK(hits > 5000);
     CHECK(misses > 5000);

@@ -195,3 +195,24 @@ TEST_CASE("sin_cos is within 2 ulp of the library over the joint range and beyon
     CHECK(s == 0.0);
     CHECK(c == 1.0);
 }
+
+TEST_CASE("sparse rotation: the full product's values for vectors on one axis or zero") {
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> n;
+    for (int k = 0; k < 2000; ++k) {
+        Quat q{n(rng), n(rng), n(rng), n(rng)};
+        const double l = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+        const Mat3 r = to_matrix({q.x / l, q.y / l, q.z / l, q.w / l});
+        const double d = n(rng);
+        const Vec3 vs[5] = {{d, 0, 0}, {0, d, 0}, {0, 0, d}, {0, 0, 0}, {d, n(rng), 0}};
+        const std::int8_t kinds[5] = {0, 1, 2, 3, -1};
+        for (int i = 0; i < 5; ++i) {
+            CHECK(sparsity(vs[i]) == kinds[i]);
+            const Vec3 got = rotate_sparse(r, vs[i], sparsity(vs[i])), want = r * vs[i];
+            // Equal as values (== treats the zeros' signs alike), so every later test agrees.
+            CHECK(got.x == want.x);
+            CHECK(got.y == want.y);
+            CHECK(got.z == want.z);
+        }
+    }
+}

@@ -1,10 +1,13 @@
 // Collision throughput: the same batch of random configurations of each scene's full robot
 // through the native checker and the FCL reference; prints a markdown table of nanoseconds per
-// configuration (thread CPU time) and the ratio. Scenes: the toy robots among random obstacles
-// (tests/support/toy_models.hpp, collision_scenes) and every robots/*.qs file as written.
+// configuration (thread CPU time) and the ratio, over the whole batch (uniform in the level's
+// bounds: what a planner's samples look like) and over its collision-free configurations alone.
+// Scenes: the toy robots among random obstacles (tests/support/toy_models.hpp,
+// collision_scenes) and every robots/*.qs file as written.
 //
-//   bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only]
-// --native-only skips FCL (for callgrind instruction counts of the native checker alone).
+//   bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free]
+// --native-only skips FCL (for callgrind instruction counts of the native checker alone);
+// --no-free skips the second pass over the collision-free configurations.
 #include <algorithm>
 #include <ctime>
 #include <cstdio>
@@ -32,23 +35,30 @@ double thread_seconds() {
 }
 
 // Runs the whole batch through `checker`, resuming after each hit; returns {ns per config, hits}.
+// `hit_at`, when given, receives the index of every colliding configuration.
 template <class Checker>
 std::pair<double, std::size_t> sweep(Checker& checker, std::size_t level, std::size_t stride,
-                                     const std::vector<double>& configs) {
+                                     const std::vector<double>& configs, std::vector<std::size_t>* hit_at = nullptr) {
     const std::size_t n = configs.size() / stride;
     std::size_t hits = 0, at = 0;
+    // Filled before the clock starts: first touches of fresh pages inside the timed loop cost
+    // ~30 ns per hit (measured on planar_arm_5.qs, where every configuration collides).
+    std::size_t* record = nullptr;
+    if (hit_at) hit_at->assign(n, 0), record = hit_at->data();
     const double t0 = thread_seconds();
     while (at < n) {
         const std::int64_t r = checker.first_collision(level, std::span(configs).subspan(at * stride));
         if (r < 0) break;
-        ++hits;
         at += static_cast<std::size_t>(r) + 1;
+        if (record) record[hits] = at - 1;
+        ++hits;
     }
     const double ns = (thread_seconds() - t0) * 1e9;
-    return {ns / static_cast<double>(n), hits};
+    if (hit_at) hit_at->resize(hits);
+    return {ns / static_cast<double>(std::max<std::size_t>(n, 1)), hits};
 }
 
-bool native_only = false;
+bool native_only = false, free_sweep = true;
 
 void run(const std::string& name, const Model& m, std::size_t n) {
     const std::size_t level = m.levels.size() - 1;
@@ -62,14 +72,41 @@ void run(const std::string& name, const Model& m, std::size_t n) {
     const std::vector<double> head(configs.begin(), configs.begin() + static_cast<std::ptrdiff_t>(std::min(n, std::size_t{1000}) * l.stride));
     (void)sweep(native, level, l.stride, head);
     if (!native_only) (void)sweep(fcl, level, l.stride, head);
-    const auto [native_ns, native_hits] = sweep(native, level, l.stride, configs);
+    std::vector<std::size_t> native_at, fcl_at;
+    const auto [native_ns, native_hits] = sweep(native, level, l.stride, configs, &native_at);
     std::pair<double, std::size_t> f{0.0, native_hits};
-    if (!native_only) f = sweep(fcl, level, l.stride, configs);
+    if (!native_only) f = sweep(fcl, level, l.stride, configs, &fcl_at);
     const auto [fcl_ns, fcl_hits] = f;
-    std::printf("| %s | %u | %zu | %u | %zu | %.1f%% | %.0f | %.0f | %.1fx |%s\n", name.c_str(), l.dimension,
-                m.obstacles.size(), l.body_end - l.body_begin, std::size_t{l.pair_end - l.pair_begin},
+    const bool same = native_only || native_at == fcl_at;
+    // The collision-free configurations alone, back to back (one call, no hit to stop at):
+    // they cost the most, since every body and pair has to be cleared.
+    std::vector<double> free_configs;
+    free_configs.reserve(configs.size());
+    for (std::size_t i = 0, h = 0; i < n; ++i) {
+        if (h < native_at.size() && native_at[h] == i) {
+            ++h;
+            continue;
+        }
+        free_configs.insert(free_configs.end(), configs.begin() + static_cast<std::ptrdiff_t>(i * l.stride),
+                            configs.begin() + static_cast<std::ptrdiff_t>((i + 1) * l.stride));
+    }
+    double native_free = 0, fcl_free = 0;
+    bool free_ok = true;
+    if (free_sweep && !free_configs.empty() && l.stride > 0) {
+        const auto [a, ha] = sweep(native, level, l.stride, free_configs);
+        native_free = a;
+        free_ok = ha == 0;
+        if (!native_only) {
+            const auto [b, hb] = sweep(fcl, level, l.stride, free_configs);
+            fcl_free = b;
+            free_ok = free_ok && hb == 0;
+        }
+    }
+    std::printf("| %s | %u | %zu | %u | %zu | %.1f%% | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |%s\n", name.c_str(),
+                l.dimension, m.obstacles.size(), l.body_end - l.body_begin, std::size_t{l.pair_end - l.pair_begin},
                 100.0 * static_cast<double>(native_hits) / static_cast<double>(n), native_ns, fcl_ns,
-                fcl_ns / native_ns, native_hits == fcl_hits ? "" : " (verdicts differ!)");
+                fcl_ns / native_ns, native_free, fcl_free, native_free > 0 ? fcl_free / native_free : 0.0,
+                same && free_ok ? "" : " (verdicts differ!)");
     std::fflush(stdout);
 }
 
@@ -83,16 +120,18 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--robots") && i + 1 < argc) robots = argv[++i];
         else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
         else if (!std::strcmp(argv[i], "--native-only")) native_only = true;
+        else if (!std::strcmp(argv[i], "--no-free")) free_sweep = false;
         else {
-            std::fprintf(stderr, "usage: bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only]\n");
+            std::fprintf(stderr, "usage: bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free]\n");
             return 2;
         }
     }
     if (n == 0) n = 1;
     std::printf("%zu random configurations of each full robot, native vs FCL (%s)\n\n", n,
                 FclChecker::default_solver == FclSolver::Libccd ? "GST_LIBCCD" : "GST_INDEP");
-    std::printf("| scene | dof | obstacles | bodies | self pairs | colliding | native ns/config | FCL ns/config | FCL / native |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| scene | dof | obstacles | bodies | self pairs | colliding | native ns/config | FCL ns/config | FCL / native "
+                "| native ns/free config | FCL ns/free config | FCL / native, free |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     const auto wanted = [&](const std::string& name) { return only.empty() || name.find(only) != std::string::npos; };
     for (const auto& s : toy::collision_scenes())
         if (wanted(s.name)) run(s.name, s.model, n);
