@@ -802,57 +802,82 @@ private:
             bounds_failed_ = true;  // a broken statement may have held the bounds
     }
 
-    bool loop(Cursor& c, NodeId word, bool& have_bounds, int depth) {
+    // `for VAR in A .. B { ... }`: the variable takes A, A+1, ..., B-1 (A and B rounded down).
+    struct LoopRange {
+        std::string_view var;
+        NodeId var_node{}, blk{}, a_node{};
+        std::int64_t first = 0, last = 0;
+        [[nodiscard]] std::size_t count() const { return last > first ? static_cast<std::size_t>(last - first) : 0; }
+    };
+
+    std::optional<LoopRange> loop_range(Cursor& c, NodeId word) {
         const Tree& t = *c.t;
         const auto var = name(c, word, "a loop variable");
-        if (!var) return false;
+        if (!var) return std::nullopt;
         const NodeId var_node = c.items[c.i - 1];
         if (c.peek_word() != Kw::In) {
             error(c.done() ? item_span(c, var_node) : t.span(c.peek()), "expected `in` after the loop variable",
                   "write `for i in 0 .. 10 { ... }`");
-            return false;
+            return std::nullopt;
         }
         const NodeId in = c.next();
         const NodeId a_node = c.peek();
         const auto a = number(c, in, "the first value");
-        if (!a) return false;
+        if (!a) return std::nullopt;
         if (c.peek_kind() != NodeKind::Punct || static_cast<Tok>(t.op_of(c.peek())) != Tok::DotDot) {
             error(c.done() ? item_span(c, a_node) : t.span(c.peek()), "expected `..` in the loop's range",
                   "write `for i in 0 .. 10 { ... }`");
-            return false;
+            return std::nullopt;
         }
         const NodeId dots = c.next();
         const auto b = number(c, dots, "the end value");
-        if (!b) return false;
+        if (!b) return std::nullopt;
         const auto blk = block(c, dots, "the loop's body");
-        if (!blk) return false;
+        if (!blk) return std::nullopt;
         if (std::abs(*a) > 1e9 || std::abs(*b) > 1e9) {
             error(t.span(a_node), "loop bounds must lie within -1e9 .. 1e9");
-            return false;
+            return std::nullopt;
         }
         if (let_index_.count(*var) != 0) {
             error(t.span(var_node), "the loop variable " + quote(*var) + " hides a constant of the same name");
-            return false;
+            return std::nullopt;
         }
-        const auto first = static_cast<std::int64_t>(std::floor(*a)), last = static_cast<std::int64_t>(std::floor(*b));
-        const std::size_t count = last > first ? static_cast<std::size_t>(last - first) : 0;
+        return LoopRange{*var, var_node, *blk, a_node, static_cast<std::int64_t>(std::floor(*a)),
+                         static_cast<std::int64_t>(std::floor(*b))};
+    }
+
+    // Runs `body` once per value of the loop, with the variable bound and the name suffix extended;
+    // stops at the first value that reports an error (the same error each time: say it once).
+    template <class F>
+    void for_each_value(const LoopRange& r, F&& body) {
+        const std::size_t suffix_len = suffix_.size();
+        for (std::int64_t i = r.first; i < r.last && !sink_.full(); ++i) {
+            locals_.emplace_back(r.var, static_cast<double>(i));
+            suffix_ += '_';
+            suffix_ += std::to_string(i);
+            const std::size_t before = sink_.count();
+            const bool go_on = body();
+            suffix_.resize(suffix_len);
+            locals_.pop_back();
+            if (!go_on || sink_.count() != before) break;
+        }
+    }
+
+    bool loop(Cursor& c, NodeId word, bool& have_bounds, int depth) {
+        const Tree& t = *c.t;
+        const auto range = loop_range(c, word);
+        if (!range) return false;
+        const std::size_t count = range->count();
         if (count > max_obstacles_ || loop_iterations_ + count > max_obstacles_) {
             error(t.span(word), "the loops repeat more than " + std::to_string(max_obstacles_) + " times in all",
                   "a problem has at most " + std::to_string(max_obstacles_) + " obstacles");
             return false;
         }
         loop_iterations_ += count;
-        const std::size_t suffix_len = suffix_.size();
-        for (std::int64_t i = first; i < last && !sink_.full() && !obstacles_capped_; ++i) {
-            locals_.emplace_back(*var, static_cast<double>(i));
-            suffix_ += '_';
-            suffix_ += std::to_string(i);
-            const std::size_t before = sink_.count();
-            world_block(t, *blk, have_bounds, depth + 1);
-            suffix_.resize(suffix_len);
-            locals_.pop_back();
-            if (sink_.count() != before) break;  // the same error each time: say it once
-        }
+        for_each_value(*range, [&] {
+            world_block(t, range->blk, have_bounds, depth + 1);
+            return !obstacles_capped_;
+        });
         return end_of(c, "the loop");
     }
 
@@ -1441,14 +1466,38 @@ private:
             Cursor c{&t, items, 2, d.stmt};
             const auto blk = block(c, items[1], "the quotient spaces");
             if (!blk || !end_of(c, "the quotients' block")) continue;
-            for (const NodeId stmt : t.children(*blk)) {
-                if (sink_.full()) break;
-                Cursor q{&t, t.children(stmt), 0, stmt};
-                if (!has_error(t, stmt)) quotient(q);
-            }
+            quotient_block(t, *blk);
         }
         if (sink_.count() != errors) return false;
         return build_levels();
+    }
+
+    // Definitions, and `for k in A .. B { ... }` over definitions, so that a robot whose link count
+    // is a constant names its quotients once: `for k in 1 .. n { R = keep k links }` gives R_1 ...
+    void quotient_block(const Tree& t, NodeId blk) {
+        for (const NodeId stmt : t.children(blk)) {
+            if (sink_.full()) break;
+            if (has_error(t, stmt)) continue;
+            Cursor q{&t, t.children(stmt), 0, stmt};
+            if (q.peek_word() != Kw::For) {
+                quotient(q);
+                continue;
+            }
+            const NodeId word = q.next();
+            const auto range = loop_range(q, word);
+            if (!range) continue;
+            if (range->count() > kMaxQuotients) {
+                error(t.span(word), "the loop makes " + std::to_string(range->count()) + " quotient spaces; at most " +
+                                        std::to_string(kMaxQuotients) + " are allowed",
+                      "loop over fewer values: `for k in 1 .. n` makes n - 1");
+                continue;
+            }
+            for_each_value(*range, [&] {
+                quotient_block(t, range->blk);
+                return true;
+            });
+            (void)end_of(q, "the loop");
+        }
     }
 
     void quotient(Cursor& c) {
@@ -1467,7 +1516,7 @@ private:
         }
         const NodeId eq = c.next();
         Quotient q;
-        q.name = std::string(*nm);
+        q.name = std::string(*nm) + suffix_;
         q.span = t.span(nn);
         const Kw k = c.peek_word();
         if (k == Kw::Keep) {
@@ -1476,7 +1525,9 @@ private:
                 error(item_span(c, kw), "expected `N links` or link names after `keep`");
                 return;
             }
-            if (c.peek_kind() == NodeKind::Name) {
+            // `keep l1 l2` names links; `keep n links` counts them with a constant.
+            const bool counted = c.i + 1 < c.items.size() && t.word(c.items[c.i + 1]) == Kw::Links;
+            if (c.peek_kind() == NodeKind::Name && !counted) {
                 std::vector<NodeId> named;
                 while (c.peek_kind() == NodeKind::Name) named.push_back(c.next());
                 if (!end_of(c, "the kept links")) return;
@@ -1540,7 +1591,9 @@ private:
         }
         for (const Quotient& o : quotient_list_) {
             if (o.name == q.name) {
-                error(q.span, "a second quotient named " + quote(q.name), "the first is at " + where(o.span));
+                error(q.span, "a second quotient named " + quote(q.name),
+                      "the first is at " + where(o.span) +
+                          (suffix_.empty() ? std::string() : "; inside a loop the name gets the loop value appended"));
                 return;
             }
             if (o.position == q.position && (q.position || o.links == q.links)) {
