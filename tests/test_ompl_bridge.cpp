@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -24,6 +25,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "dsl/frontend.hpp"
+#include "engine/qrrt.hpp"
 #include "engine/space.hpp"
 #include "tests/support/toy_models.hpp"
 #include "tools/ompl/run.hpp"
@@ -378,14 +380,61 @@ TEST_CASE("OMPL's QRRT, RRT and RRT-Connect solve a toy problem through the brid
     }
     SUBCASE("an unsolvable problem is reported unsolved, not as an error") {
         Model closed = m;
-        closed.problem.settings.iteration_limit = 2000;  // the wall below is closed: q1 >= -0.8
-        for (Level& l : closed.levels) l.lower[1] = -0.7;
+        for (Level& l : closed.levels) l.lower[1] = -0.7;  // the wall below is closed: q1 >= -0.8
+        options.iteration_limit = 2000;
         options.planner = ompl_bridge::PlannerKind::Rrt;
         options.levels = {top};
         const Outcome o = run_in_child(closed, options);
         CHECK(o.solved == 0);
         CHECK(o.nodes > 1);
     }
+}
+
+// `qsplan bench --vs-ompl` hands OMPL every sequence it enumerates: on every bundled robot each
+// level must become an OMPL space, the start and goal must lie in OMPL's bounds (a heading of
+// 180 deg is -pi in OMPL's SO(2), whose range is [-pi, pi)), and every sequence qsplan plans
+// must be one whose projections OMPL infers.
+TEST_CASE("every bundled robot and every sequence qsplan plans has its OMPL form") {
+    namespace fs = std::filesystem;
+    int files = 0;
+    for (const auto& entry : fs::directory_iterator(std::string(QS_SOURCE_DIR) + "/robots")) {
+        if (entry.path().extension() != ".qs") continue;
+        CAPTURE(entry.path().string());
+        auto model = compile_file(entry.path().string(), CompileOptions{});
+        REQUIRE(model.has_value());
+        ++files;
+        const Level& full = model->full_level();
+        for (const Level& l : model->levels) {
+            CAPTURE(l.name);
+            REQUIRE(ompl_bridge::make_space(*model, l).has_value());
+        }
+        auto space = ompl_bridge::make_space(*model, full);
+        (*space)->setup();
+        ob::State* s = (*space)->allocState();
+        for (const auto* q : {&model->problem.start, &model->problem.goal}) {
+            ompl_bridge::from_storage(full, q->data(), s);
+            CHECK((*space)->satisfiesBounds(s));
+            std::vector<double> back(full.stride);
+            ompl_bridge::to_storage(full, s, back.data());
+            CHECK(storage_gap(metric_for(full), back, *q) < 1e-12);
+        }
+        (*space)->freeState(s);
+        // Every subset of the quotients, in level order, that qsplan accepts.
+        const std::size_t J = model->levels.size() - 1;
+        int accepted = 0;
+        for (std::uint32_t mask = 0; mask < (1u << J); ++mask) {
+            Sequence seq;
+            for (std::size_t k = 0; k < J; ++k)
+                if (mask & (1u << k)) seq.levels.push_back(static_cast<std::uint16_t>(k));
+            seq.levels.push_back(static_cast<std::uint16_t>(J));
+            if (!qs::check_sequence(*model, seq).empty()) continue;
+            ++accepted;
+            const auto ok = ompl_bridge::check_sequence(*model, seq.levels);
+            CHECK_MESSAGE(ok.has_value(), (ok ? std::string() : ok.error()));
+        }
+        CHECK(accepted == (1 << J));
+    }
+    CHECK(files >= 8);
 }
 
 #ifdef QS_OMPL_TOOL
@@ -457,6 +506,59 @@ TEST_CASE("qsplan_ompl plans a .qs file and reports the agreed JSON") {
         CHECK(r.out["planner"] == "RRTConnect");
         CHECK(r.out["sequence"] == "trivial");
         CHECK(r.out["levels"] == nlohmann::json({model->full_level().name}));
+    }
+    SUBCASE("--levels runs any sequence, by level names") {
+        const ToolRun r = run_tool(file + " --levels SE2,disk_link --set alpha=0.4 --seed 3 --time 30");
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.out["sequence"] == "QRRT_34");  // the file's name for these levels
+        CHECK(r.out["levels"] == nlohmann::json({"SE2", "disk_link"}));
+        CHECK(r.out["nodes_per_level"].size() == 2);
+        const ToolRun named = run_tool(file + " --levels R2,SE2,disk_link --set alpha=0.4 --seed 3 --time 30");
+        REQUIRE(named.exit_code == 0);
+        CHECK(named.out["sequence"] == "QRRT_234");
+        const ToolRun rrt = run_tool(file + " --planner rrt --levels disk_link --set alpha=0.4 --time 30");
+        REQUIRE(rrt.exit_code == 0);
+        CHECK(rrt.out["planner"] == "RRT");
+        CHECK(rrt.out["sequence"] == "QRRT_4");
+        // One the file does not name is reported by its level names.
+        const std::string tiny = std::string(QS_SOURCE_DIR) + "/tests/bench/tiny.qs";
+        const ToolRun unnamed = run_tool(tiny + " --levels R2,arm --time 30");
+        REQUIRE(unnamed.out.is_object());
+        CHECK(unnamed.out["sequence"] == "R2,arm");
+        CHECK(unnamed.out["levels"] == nlohmann::json({"R2", "arm"}));
+    }
+    SUBCASE("--levels that OMPL cannot plan are bad input") {
+        for (const std::string bad : {" --levels R2,bogus,disk_link", " --levels R2,SE2", " --levels SE2,R2,disk_link",
+                                      " --planner rrt --levels R2,disk_link"}) {
+            CAPTURE(bad);
+            const ToolRun r = run_tool(file + bad);
+            CHECK(r.exit_code == 2);
+            REQUIRE(r.out.is_object());
+            CHECK(r.out.contains("error"));
+        }
+        // Contradictory options: refused before any output file is named.
+        CHECK(run_tool(file + " --levels R2,disk_link --sequence QRRT_24").exit_code == 2);
+        CHECK(run_tool(file + " --levels R2,bogus,disk_link").out["error"].get<std::string>().find("bogus") != std::string::npos);
+    }
+    SUBCASE("--independent-vertex-rngs changes QRRT's vertex draws, not the problem") {
+        const std::string run = file + " --levels R2,SE2,disk_link --set alpha=0.4 --seed 4 --time 30";
+        const ToolRun a = run_tool(run), b = run_tool(run), c = run_tool(run + " --independent-vertex-rngs");
+        REQUIRE(a.exit_code == 0);
+        REQUIRE(c.exit_code == 0);
+        CHECK(a.out["nodes_per_level"] == b.out["nodes_per_level"]);  // OMPL's runs repeat
+        CHECK(c.out["levels"] == a.out["levels"]);
+        CHECK(c.out["nodes_per_level"] != a.out["nodes_per_level"]);
+    }
+    SUBCASE("--iterations and --no-simplify") {
+        // Closed opening: nothing is solved, the run ends at the iteration limit, long before the time.
+        const ToolRun r = run_tool(file + " --planner rrt --set alpha=0.05 --iterations 500 --no-simplify --time 30");
+        CHECK(r.exit_code == 1);
+        CHECK(r.out["solved"] == false);
+        CHECK(r.out["time_s"].get<double>() < 25);
+        const ToolRun s = run_tool(file + " --planner rrt --set alpha=0.4 --no-simplify --time 30");
+        REQUIRE(s.exit_code == 0);
+        CHECK(s.out["path_length"] == s.out["raw_path_length"]);
+        CHECK(s.out["simplify_s"] == 0);
     }
     SUBCASE("bad input exits 2 and says why") {
         const ToolRun r = run_tool(file + " --planner qrrt --sequence no_such_sequence");

@@ -29,11 +29,11 @@ struct Executor::Worker {
     std::unique_ptr<FclChecker> fcl;
 };
 
-std::string ompl_sequence_name(const BenchPoint& point, const BenchSequence& seq, const std::string& planner) {
-    if (planner != "qrrt") return seq.trivial() ? "trivial" : "";
-    for (const Sequence& s : point.model.problem.sequences)
-        if (s.levels == seq.levels) return s.name;
-    return seq.trivial() ? "trivial" : "";
+std::string ompl_levels(const BenchSequence& seq, const std::string& planner) {
+    if (planner != "qrrt" && !seq.trivial()) return "";
+    std::string names;
+    for (const std::string& n : seq.level_names) names += (names.empty() ? "" : ",") + n;
+    return names;
 }
 
 RunRecord start_record(const BenchPoint& point, const RunSpec& spec, const std::string& ompl_planner) {
@@ -98,14 +98,13 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
 std::optional<RunRecord> Executor::run_ompl(const RunSpec& spec) {
     const BenchPoint& p = points_[spec.assignment];
     RunRecord r = start_record(p, spec, options_.ompl_planner);
-    const std::string name = ompl_sequence_name(p, p.sequences[spec.sequence], options_.ompl_planner);
     const std::string out = options_.scratch_dir + "/ompl-" + std::to_string(spec.index) + ".json";
-    std::vector<std::string> args = {options_.ompl_bin, options_.file, "--planner", options_.ompl_planner};
-    if (options_.ompl_planner == "qrrt") {
-        args.push_back("--sequence");
-        args.push_back(name);
-    }
-    args.insert(args.end(), {"--seed", std::to_string(spec.seed), "--time", format_number(p.settings.time_limit), "--out", out});
+    // The same problem and limits as the qsplan run: every setting the bench overrides is passed on.
+    std::vector<std::string> args = {options_.ompl_bin, options_.file, "--planner", options_.ompl_planner,
+                                     "--levels", ompl_levels(p.sequences[spec.sequence], options_.ompl_planner),
+                                     "--seed", std::to_string(spec.seed), "--time", format_number(p.settings.time_limit),
+                                     "--iterations", std::to_string(p.settings.iteration_limit), "--out", out};
+    if (!p.settings.simplify) args.push_back("--no-simplify");
     for (const Override& o : options_.sets) args.insert(args.end(), {"--set", o.name + "=" + format_number(o.value)});
     for (const Override& o : p.assignment.values) args.insert(args.end(), {"--set", o.name + "=" + format_number(o.value)});
     std::vector<char*> argv;

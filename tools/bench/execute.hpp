@@ -34,9 +34,9 @@ struct ExecOptions {
     std::string scratch_dir;            // where qsplan_ompl writes its result files
 };
 
-// The name qsplan_ompl knows `seq` by ("" when it cannot plan it): a file sequence with the same
-// levels, or "trivial" for the full robot alone. RRT and RRT-Connect run the trivial sequence only.
-[[nodiscard]] std::string ompl_sequence_name(const BenchPoint& point, const BenchSequence& seq, const std::string& planner);
+// qsplan_ompl's `--levels` for `seq` (its level names, comma-separated), or "" when the planner
+// cannot run it: QRRT runs every sequence, RRT and RRT-Connect only the trivial one.
+[[nodiscard]] std::string ompl_levels(const BenchSequence& seq, const std::string& planner);
 
 // The record's identity and settings, before the run.
 [[nodiscard]] RunRecord start_record(const BenchPoint& point, const RunSpec& spec, const std::string& ompl_planner);

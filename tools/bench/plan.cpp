@@ -25,7 +25,7 @@ std::vector<RunSpec> build_runs(const std::vector<BenchPoint>& points, std::uint
         for (std::uint32_t r = 0; r < runs; ++r)
             for (std::uint32_t s = 0; s < points[a].sequences.size(); ++s) {
                 out.push_back({index++, a, s, r, base_seed + r, Tool::Qsplan});
-                if (!ompl_planner.empty() && !ompl_sequence_name(points[a], points[a].sequences[s], ompl_planner).empty())
+                if (!ompl_planner.empty() && !ompl_levels(points[a].sequences[s], ompl_planner).empty())
                     out.push_back({index++, a, s, r, base_seed + r, Tool::Ompl});
             }
     return out;

@@ -24,7 +24,7 @@ struct Shard {
 [[nodiscard]] Expected<Shard, std::string> parse_shard(std::string_view text);
 
 // `ompl_planner` empty: qsplan runs only; else also one OMPL run after each qsplan run that
-// qsplan_ompl can carry out (ompl_sequence_name non-empty). Seeds: base_seed + run index.
+// qsplan_ompl can carry out (ompl_levels non-empty). Seeds: base_seed + run index.
 [[nodiscard]] std::vector<RunSpec> build_runs(const std::vector<BenchPoint>& points, std::uint32_t runs,
                                               std::uint64_t base_seed, const std::string& ompl_planner);
 

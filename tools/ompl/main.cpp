@@ -4,22 +4,33 @@
 //
 // Interface (stable; `qsplan bench --vs-ompl` runs one process per planning run):
 //
-//   qsplan_ompl FILE.qs [--planner qrrt|rrt|rrtconnect] [--sequence NAME] [--checker fcl|native]
-//               [--seed N] [--time S] [--set NAME=VALUE]... [--out RESULT.json]
+//   qsplan_ompl FILE.qs [--planner qrrt|rrt|rrtconnect] [--sequence NAME | --levels A,B,...]
+//               [--checker fcl|native] [--seed N] [--time S] [--iterations N] [--no-simplify]
+//               [--independent-vertex-rngs] [--set NAME=VALUE]... [--out RESULT.json]
 //               [--memory-probe N] [--verbose]
 //
 //   --planner   qrrt (default): OMPL's QRRT over the chosen sequence.
 //               rrt, rrtconnect: OMPL's RRT / RRT-Connect on the full space (the trivial sequence).
 //   --sequence  a sequence of the file, by name (qrrt only); default the file's first sequence.
 //               `trivial` is the full robot alone unless the file defines a sequence so named.
+//   --levels    any sequence, by level names smallest first, the full robot last (`R2,disk_link`):
+//               how `qsplan bench --vs-ompl` runs every one of the 2^J sequences it enumerates.
+//               Reported under the name of the file's sequence with these levels, if there is
+//               one, else under the names joined by commas. With rrt / rrtconnect only the full
+//               robot alone is accepted.
 //   --checker   fcl (default): qs::FclChecker, FCL on the same geometry, the reference.
 //               native: qs::NativeChecker, qsplan's own checker plugged into OMPL, so that the gain
 //               of the checker and the gain of qsplan's planner and data layout can be told apart.
 //   --seed      ompl::RNG::setSeed (1..2^32-1); default the file's `seed`. OMPL's QRRT draws its
 //               tree vertices from a boost RNG it never seeds; runs still repeat.
 //   --time      time limit in seconds; default the file's `time`.
+//   --iterations   the iteration limit (0: none); default the file's `iterations`.
+//   --no-simplify  no shortcutting of the solution, whatever the file says.
 //   --set       overrides a top-level `let`, as for `qsplan`.
-//   --out       writes the JSON object there (otherwise it is not written).
+//   --out       writes the JSON object there, atomically (a temporary file renamed into place).
+//   --independent-vertex-rngs   QRRT: seed each level's vertex RNG from --seed and the level
+//               (OMPL 1.5 leaves them all at one default seed, so the levels' random vertex
+//               choices are correlated; BENCHMARKS.md, "Versus OMPL", measures what that does).
 //   --memory-probe N   grows one tree on the full space alone (RRT, or QRRT with the trivial
 //               sequence; goal bias 0 and an exact-hit goal, so it never stops early) until it
 //               holds N nodes or the time runs out, and reports the heap growth (glibc mallinfo2:
@@ -51,7 +62,6 @@
 #include <charconv>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -62,6 +72,7 @@
 #include <ompl/util/Console.h>
 
 #include "dsl/frontend.hpp"
+#include "engine/atomic_file.hpp"
 #include "engine/collision.hpp"
 #include "engine/fcl_checker.hpp"
 #include "tools/ompl/run.hpp"
@@ -75,6 +86,10 @@ struct Args {
     std::string file;
     PlannerKind planner = PlannerKind::Qrrt;
     std::optional<std::string> sequence;
+    std::optional<std::string> levels;  // --levels, comma-separated level names
+    std::optional<std::uint64_t> iterations;
+    bool no_simplify = false;
+    bool independent_vertex_rngs = false;
     bool native = false;
     std::optional<std::uint64_t> seed;
     std::optional<double> time;
@@ -85,9 +100,10 @@ struct Args {
 };
 
 const char* kUsage =
-    "usage: qsplan_ompl FILE.qs [--planner qrrt|rrt|rrtconnect] [--sequence NAME]\n"
-    "                   [--checker fcl|native] [--seed N] [--time S] [--set NAME=VALUE]...\n"
-    "                   [--out RESULT.json] [--memory-probe N] [--verbose]\n";
+    "usage: qsplan_ompl FILE.qs [--planner qrrt|rrt|rrtconnect] [--sequence NAME | --levels A,B,...]\n"
+    "                   [--checker fcl|native] [--seed N] [--time S] [--iterations N] [--no-simplify]\n"
+    "                   [--independent-vertex-rngs] [--set NAME=VALUE]... [--out RESULT.json]\n"
+    "                   [--memory-probe N] [--verbose]\n";
 
 template <class T>
 bool parse_number(std::string_view text, T& value) {
@@ -103,8 +119,8 @@ qs::Expected<Args, std::string> parse_args(int argc, char** argv) {
             if (i + 1 >= argc) return qs::fail(std::string(arg) + " needs a value");
             return std::string_view(argv[++i]);
         };
-        if (arg == "--verbose") {
-            a.verbose = true;
+        if (arg == "--verbose" || arg == "--no-simplify" || arg == "--independent-vertex-rngs") {
+            (arg == "--verbose" ? a.verbose : arg == "--no-simplify" ? a.no_simplify : a.independent_vertex_rngs) = true;
             continue;
         }
         if (arg.size() < 2 || arg.substr(0, 2) != "--") {
@@ -122,6 +138,13 @@ qs::Expected<Args, std::string> parse_args(int argc, char** argv) {
             else return qs::fail("--planner: qrrt, rrt or rrtconnect, not " + std::string(text));
         } else if (arg == "--sequence") {
             a.sequence = std::string(text);
+        } else if (arg == "--levels") {
+            if (text.empty()) return qs::fail(std::string("--levels: a comma-separated list of level names"));
+            a.levels = std::string(text);
+        } else if (arg == "--iterations") {
+            std::uint64_t n = 0;
+            if (!parse_number(text, n)) return qs::fail("--iterations: not a whole number: " + std::string(text));
+            a.iterations = n;
         } else if (arg == "--checker") {
             if (text == "fcl") a.native = false;
             else if (text == "native") a.native = true;
@@ -151,6 +174,7 @@ qs::Expected<Args, std::string> parse_args(int argc, char** argv) {
     if (a.file.empty()) return qs::fail(std::string("no .qs file given"));
     if (a.memory_probe > 0 && a.planner == PlannerKind::RrtConnect)
         return qs::fail(std::string("--memory-probe grows one tree: use --planner rrt or qrrt"));
+    if (a.sequence && a.levels) return qs::fail(std::string("--sequence and --levels both name the levels: give one"));
     if (a.sequence && a.planner != PlannerKind::Qrrt && *a.sequence != "trivial")
         return qs::fail(std::string("--sequence applies to --planner qrrt; RRT and RRT-Connect plan on the full space"));
     return a;
@@ -165,10 +189,38 @@ const char* planner_name(PlannerKind p) {
     return "?";
 }
 
+// --levels A,B,...: the levels by name, reported under the file's name for that sequence if it
+// has one. Whether OMPL can project them is checked when the spaces are built.
+qs::Expected<std::pair<std::string, std::vector<std::uint16_t>>, std::string> levels_by_name(const qs::Model& m,
+                                                                                           const Args& a) {
+    std::vector<std::uint16_t> levels;
+    std::string_view rest = *a.levels;
+    while (true) {
+        const std::size_t comma = rest.find(',');
+        const std::string_view name = rest.substr(0, comma);
+        std::size_t k = 0;
+        while (k < m.levels.size() && m.levels[k].name != name) ++k;
+        if (k == m.levels.size()) {
+            std::string known;
+            for (const qs::Level& l : m.levels) known += (known.empty() ? "" : ", ") + l.name;
+            return qs::fail("--levels: no level '" + std::string(name) + "' in the file (it has: " + known + ")");
+        }
+        levels.push_back(static_cast<std::uint16_t>(k));
+        if (comma == std::string_view::npos) break;
+        rest.remove_prefix(comma + 1);
+    }
+    if (a.planner != PlannerKind::Qrrt && (levels.size() != 1 || !m.levels[levels[0]].full))
+        return qs::fail("--levels: RRT and RRT-Connect plan on the full robot alone (--levels " + m.full_level().name + ")");
+    for (const qs::Sequence& s : m.problem.sequences)
+        if (s.levels == levels) return std::pair{s.name, levels};
+    return std::pair{std::string(*a.levels), levels};
+}
+
 // The levels to plan on and the name to report them by.
 qs::Expected<std::pair<std::string, std::vector<std::uint16_t>>, std::string> choose_levels(const qs::Model& m,
                                                                                           const Args& a) {
     const auto full = static_cast<std::uint16_t>(m.levels.size() - 1);
+    if (a.levels && a.memory_probe == 0) return levels_by_name(m, a);
     if (a.planner != PlannerKind::Qrrt || a.memory_probe > 0) return std::pair{std::string("trivial"), std::vector{full}};
     if (!a.sequence) {
         if (m.problem.sequences.empty()) return std::pair{std::string("trivial"), std::vector{full}};
@@ -188,11 +240,15 @@ long peak_rss_kb() {
     return usage.ru_maxrss;
 }
 
-void write_json(const std::string& path, const json& j) {
-    if (path.empty()) return;
-    std::ofstream out(path);
-    out << j.dump() << '\n';
-    if (!out) std::cerr << "qsplan_ompl: cannot write " << path << '\n';
+// Atomically: `qsplan bench` reads the file as soon as the child exits, and a kill must leave no
+// half-written result.
+bool write_json(const std::string& path, const json& j) {
+    if (path.empty()) return true;
+    if (auto ok = qs::write_file_atomically(path, j.dump() + "\n"); !ok) {
+        std::cerr << "qsplan_ompl: " << ok.error() << '\n';
+        return false;
+    }
+    return true;
 }
 
 int bad_input(const Args* a, const std::string& message) {
@@ -234,8 +290,10 @@ int main(int argc, char** argv) {
     options.planner = a.planner;
     options.levels = levels;
     options.time_limit = a.time.value_or(m.problem.settings.time_limit);
-    options.simplify = m.problem.settings.simplify && a.memory_probe == 0;
+    options.iteration_limit = a.iterations.value_or(m.problem.settings.iteration_limit);
+    options.simplify = m.problem.settings.simplify && !a.no_simplify && a.memory_probe == 0;
     options.memory_probe_nodes = a.memory_probe;
+    if (a.independent_vertex_rngs) options.vertex_rng_seed = static_cast<std::uint32_t>(seed);
 
     qs::Expected<qs::ompl_bridge::RunResult, std::string> result = qs::fail(std::string("no run"));
     if (a.native) {
@@ -284,7 +342,7 @@ int main(int argc, char** argv) {
             {"rss_bytes_per_node", r.nodes > 0 ? static_cast<double>(r.rss_delta_bytes) / nodes : 0.0},
         };
     }
-    write_json(a.out, j);
+    if (!write_json(a.out, j)) return 2;
 
     char line[512];
     if (probe) {

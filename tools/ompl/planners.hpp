@@ -5,6 +5,7 @@
 // without this every level would keep OMPL's defaults (0.2 x its extent, 0.05) whatever the file
 // says.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <ompl/geometric/planners/quotientspace/QRRT.h>
@@ -27,6 +28,12 @@ public:
     }
 };
 
+// QuotientSpaceGraph's vertex RNG (boost::minstd_rand, never seeded by OMPL 1.5) is protected;
+// a derived class may name it through a pointer to member.
+struct VertexRngAccess : ompl::geometric::QuotientSpaceGraph {
+    static RNGType& of(ompl::geometric::QuotientSpaceGraph& g) { return g.*(&VertexRngAccess::rng_boost); }
+};
+
 class CountingQrrt final : public ompl::geometric::QRRT {
 public:
     explicit CountingQrrt(std::vector<ompl::base::SpaceInformationPtr>& levels) : ompl::geometric::QRRT(levels) {}
@@ -38,6 +45,14 @@ public:
             level->setRange(range);
             level->setGoalBias(goal_bias);
         }
+    }
+    // OMPL leaves every level's vertex RNG at the same default seed, so level k picks vertex
+    // indices of level k-1 from the very stream level k-1 used on level k-2: the levels, growing
+    // in lockstep, pick correlated vertices. This gives each level its own stream instead.
+    void seed_vertex_rngs(std::uint32_t seed) {
+        for (std::size_t k = 0; k < quotientSpaces_.size(); ++k)
+            VertexRngAccess::of(*static_cast<ompl::geometric::QuotientSpaceGraph*>(quotientSpaces_[k]))
+                .seed(static_cast<std::uint32_t>(seed * 2654435761u + 7919u * (k + 1)));
     }
     [[nodiscard]] double level_range(std::size_t k) const {
         return static_cast<const ompl::geometric::QRRTImpl*>(quotientSpaces_.at(k))->getRange();

@@ -4,7 +4,8 @@
 //
 // Same problem as qsplan: the same levels (tools/ompl/spaces.hpp), start and goal (a GoalState
 // with OMPL's default threshold), range, goal bias, validity resolution as a fraction of each
-// level's extent, time limit and iteration limit. Run it once per process: a QRRT instance leaks
+// level's extent; the time and iteration limits come with the options (qsplan_ompl takes them
+// from the file unless --time / --iterations say otherwise). Run it once per process: a QRRT instance leaks
 // its level hierarchy and keeps a static level counter, and ompl::RNG::setSeed only takes effect
 // before the first RNG exists (call seed_ompl first thing in main).
 #include <malloc.h>
@@ -43,6 +44,7 @@ struct RunOptions {
     std::uint64_t iteration_limit = 0;  // 0: none; counts evaluations of the termination condition
     bool simplify = true;               // OMPL's shortcutPath on the solution, timed apart
     std::size_t memory_probe_nodes = 0; // > 0: grow to this many nodes towards no goal, measure heap
+    std::uint32_t vertex_rng_seed = 0;  // QRRT: > 0 seeds each level's vertex RNG apart (0: OMPL's)
 };
 
 struct RunResult {
@@ -177,6 +179,7 @@ Expected<RunResult, std::string> run(const Model& model, Checker& checker, const
         case PlannerKind::Qrrt: {
             qrrt = std::make_shared<CountingQrrt>(spaces);
             qrrt->configure(settings.range, goal_bias);
+            if (options.vertex_rng_seed > 0) qrrt->seed_vertex_rngs(options.vertex_rng_seed);
             tree_size = [q = qrrt.get()] { return q->tree_size(); };
             planner = qrrt;
             break;
@@ -187,8 +190,8 @@ Expected<RunResult, std::string> run(const Model& model, Checker& checker, const
 
     ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit);
     std::uint64_t evaluations = 0;
-    if (settings.iteration_limit > 0 || options.memory_probe_nodes > 0) {
-        const std::uint64_t limit = settings.iteration_limit;
+    if (options.iteration_limit > 0 || options.memory_probe_nodes > 0) {
+        const std::uint64_t limit = options.iteration_limit;
         const std::size_t nodes = options.memory_probe_nodes;
         ptc = ob::plannerOrTerminationCondition(ptc, ob::PlannerTerminationCondition([&evaluations, &tree_size, limit, nodes] {
             if (limit > 0 && ++evaluations > limit) return true;

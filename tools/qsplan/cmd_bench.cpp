@@ -441,7 +441,8 @@ int bench(Args args) {
         std::size_t ompl_runs = 0;
         for (const RunSpec& s : all) ompl_runs += s.tool == Tool::Ompl;
         if (ompl_runs == 0) {
-            std::fprintf(stderr, "qsplan bench: --vs-ompl: qsplan_ompl can run none of these sequences (it knows the file's named sequences and 'trivial')\n");
+            std::fprintf(stderr, "qsplan bench: --vs-ompl: OMPL's %s runs only the trivial sequence, and none is selected\n",
+                         o.ompl_planner.c_str());
             return 2;
         }
     }

@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""The ratio table of tools/bench/vs_ompl.sh, from the bench directories it leaves.
+
+usage: vs_ompl_table.py OUT SCENE...   (reads OUT/SCENE-qrrt and OUT/SCENE-rrt)
+"""
+import json
+import sys
+
+
+def main():
+    out, scenes = sys.argv[1], sys.argv[2:]
+    print("\nus/node: solve time per tree node (all levels), median over the runs.")
+    print("A ratio marked >= (<=) has OMPL's (qsplan's) median run unsolved at the limit; n/a: both.")
+    print("\n| scene | comparison | sequence | limit (s) | qsplan median (s) | OMPL median (s) | OMPL / qsplan "
+          "| qsplan solved | OMPL solved | qsplan us/node | OMPL us/node |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for scene in scenes:
+        for kind in ("qrrt", "rrt"):
+            d = f"{out}/{scene}-{kind}"
+            group = json.load(open(d + "/summary.json"))["groups"][0]
+            runs = [json.loads(line) for line in open(d + "/runs.jsonl")]
+            for v in group["vs_ompl"]:
+                mine = [r for r in runs if r["sequence"] == v["sequence"]]
+                limit = mine[0]["time_limit_s"]
+
+                def tally(tool):
+                    done = [r for r in mine if r["tool"] == tool and "error" not in r]
+                    return f"{sum(r['solved'] for r in done)}/{len(done)}"
+
+                def us_per_node(tool):
+                    # Solve time over tree nodes (all levels), median over the runs: the
+                    # planners' throughput, apart from how many nodes a seed happens to need.
+                    xs = sorted(r["time_s"] / max(1, sum(r["nodes"])) * 1e6 for r in mine
+                                if r["tool"] == tool and "error" not in r)
+                    n = len(xs)
+                    return (xs[n // 2] + xs[(n - 1) // 2]) / 2 if n else float("nan")
+
+                errors = sum(1 for r in mine if "error" in r)
+                # A median at the time limit is an unsolved run: the ratio is then a bound.
+                q_out, o_out = v["qsplan_median"] >= limit, v["ompl_median"] >= limit
+                bound = "n/a " if q_out and o_out else ">=" if o_out else "<=" if q_out else ""
+                name = "QRRT vs OMPL QRRT" if kind == "qrrt" else "RRT vs OMPL RRT"
+                note = f" ({errors} errors)" if errors else ""
+                print(f"| {scene} | {name} | {v['sequence']} | {limit:g} | {v['qsplan_median']:.4f} | "
+                      f"{v['ompl_median']:.4f} | {bound}{v['median_ratio']:.1f} | {tally('qsplan')} | "
+                      f"{tally('ompl')}{note} | {us_per_node('qsplan'):.1f} | {us_per_node('ompl'):.1f} |")
+
+
+if __name__ == "__main__":
+    main()
