@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -105,6 +106,54 @@ template <class Checker>
         if (checker.first_collision(level, std::span<const double>(state.data(), state.size())) >= 0) return i;
     }
     return 0;
+}
+
+// Where a whole path of full-space configurations (back to back, the level's stride each) fails:
+// it does not start at `start` or end at `goal`, its first state collides, or a state of a segment
+// at `step` collides. `qsplan verify` reports it; `qsplan bench --vs-ompl` counts an OMPL path
+// with a fault as unsolved.
+struct PathFault {
+    enum class Kind { Empty, WrongStart, WrongGoal, FirstState, Segment } kind = Kind::Empty;
+    std::size_t segment = 0;           // Segment: the segment's index
+    std::uint32_t state = 0, states = 0;  // Segment: the colliding state's index in 1..states
+    std::vector<double> config;        // the offending configuration
+};
+
+template <class Checker>
+[[nodiscard]] std::optional<PathFault> check_path(Checker& checker, const Metric& m, std::size_t level,
+                                                  std::span<const double> path, const double* start,
+                                                  const double* goal, double step, std::uint64_t* states_checked = nullptr) {
+    const std::size_t stride = m.stride();
+    const std::size_t waypoints = stride ? path.size() / stride : 0;
+    PathFault f;
+    if (waypoints == 0) return f;
+    const double* first = path.data();
+    const double* last = path.data() + (waypoints - 1) * stride;
+    const auto fault = [&](PathFault::Kind k, const double* q) {
+        f.kind = k;
+        f.config.assign(q, q + stride);
+        return f;
+    };
+    if (distance(m, first, start) > 1e-9) return fault(PathFault::Kind::WrongStart, first);
+    if (distance(m, last, goal) > 1e-9) return fault(PathFault::Kind::WrongGoal, last);
+    if (checker.first_collision(level, std::span<const double>(first, stride)) >= 0)
+        return fault(PathFault::Kind::FirstState, first);
+    std::uint64_t states = 1;
+    std::vector<double> state;
+    for (std::size_t s = 0; s + 1 < waypoints; ++s) {
+        const double* a = path.data() + s * stride;
+        std::uint32_t n = 0;
+        const std::uint32_t bad = first_colliding_state(checker, m, level, a, a + stride, step, n, state);
+        if (bad != 0) {
+            f.segment = s;
+            f.state = bad;
+            f.states = n;
+            return fault(PathFault::Kind::Segment, state.data());
+        }
+        states += n;
+    }
+    if (states_checked) *states_checked = states;
+    return std::nullopt;
 }
 
 }  // namespace qs

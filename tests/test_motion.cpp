@@ -98,6 +98,37 @@ TEST_CASE("a thin band in the middle of a long edge is found after a few states"
     CHECK(state[0] == doctest::Approx(0.73));
 }
 
+TEST_CASE("check_path: a whole path must join start and goal and be free at every state") {
+    qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 2, {});
+    const qs::Metric m = qs::metric_for(arm.full_level());
+    BandChecker band;
+    band.stride = 2;
+    const double step = 0.01;
+    band.lo = 0.5 - 0.6 * step;
+    band.hi = 0.5 + 0.6 * step;
+    const double start[2] = {0, 0.3}, goal[2] = {1, 0.3};
+    // Around the band (coordinate 0 stays below it, then jumps over it on the last segment).
+    const std::vector<double> around = {0, 0.3, 0.4, 0.3, 0.4, 0.3, 1, 0.3};
+    std::uint64_t states = 0;
+    const auto crossing = qs::check_path(band, m, 0, around, start, goal, step, &states);
+    REQUIRE(crossing.has_value());
+    CHECK(crossing->kind == qs::PathFault::Kind::Segment);
+    CHECK(crossing->segment == 2);
+    CHECK(crossing->config[0] == doctest::Approx(0.5).epsilon(0.02));
+    // Moved so the band is never crossed: a clear path, every state counted.
+    band.lo = 2;
+    band.hi = 3;
+    const auto clear = qs::check_path(band, m, 0, around, start, goal, step, &states);
+    CHECK_FALSE(clear.has_value());
+    CHECK(states == 1 + 40 + 1 + 60);  // the first state, then each segment's states (a zero-length one has one)
+    // Wrong ends and an empty path are faults too.
+    const std::vector<double> short_of_goal = {0, 0.3, 0.9, 0.3};
+    CHECK(qs::check_path(band, m, 0, short_of_goal, start, goal, step)->kind == qs::PathFault::Kind::WrongGoal);
+    const std::vector<double> elsewhere = {0.1, 0.3, 1, 0.3};
+    CHECK(qs::check_path(band, m, 0, elsewhere, start, goal, step)->kind == qs::PathFault::Kind::WrongStart);
+    CHECK(qs::check_path(band, m, 0, std::vector<double>{}, start, goal, step)->kind == qs::PathFault::Kind::Empty);
+}
+
 TEST_CASE("a thin wall crossed by an arm edge is found by both checkers; a clear edge passes") {
     // One link of length 1 sweeping from 0 to 1 rad across a wall 0.01 thick at 0.5 rad.
     qs::Model arm = qs::toy::planar_arm(1, 1.0, 0.02, 3.0, {});

@@ -6,7 +6,6 @@ add_executable(qsplan
   qsplan/cmd_verify.cpp
   qsplan/cmd_render.cpp
   qsplan/cmd_bench.cpp
-  qsplan/path_json.cpp
   qsplan/interrupt.cpp
 )
 target_link_libraries(qsplan PRIVATE qs_bench qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
@@ -24,6 +23,7 @@ add_library(qs_bench STATIC
   bench/execute.cpp
   bench/plan.cpp
   bench/outputs.cpp
+  qsplan/path_json.cpp  # the bench re-checks OMPL's paths as `qsplan verify` does
 )
 target_link_libraries(qs_bench PUBLIC qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
 

@@ -17,7 +17,9 @@
 
 #include "engine/collision.hpp"
 #include "engine/fcl_checker.hpp"
+#include "engine/motion.hpp"
 #include "engine/qrrt.hpp"
+#include "tools/qsplan/path_json.hpp"
 
 extern char** environ;
 
@@ -28,6 +30,29 @@ struct Executor::Worker {
     std::unique_ptr<NativeChecker> native;
     std::unique_ptr<FclChecker> fcl;
 };
+
+// Empty when the path in the result file `file` joins start and goal collision-free at the fine
+// resolution (what `qsplan verify` checks); else what is wrong with it.
+std::string verify_path(const Model& model, const std::string& file) {
+    const auto path = cli::load_path_json(file, model);
+    if (!path) return path.error();
+    const Level& full = model.full_level();
+    const Metric m = metric_for(full);
+    FclChecker fcl(model);
+    const auto f = check_path(fcl, m, model.levels.size() - 1, *path, model.problem.start.data(), model.problem.goal.data(),
+                              edge_step(m, fine_resolution(model.problem.settings.resolution)));
+    if (!f) return {};
+    switch (f->kind) {
+        case PathFault::Kind::Empty: return "the path is empty";
+        case PathFault::Kind::WrongStart: return "the path does not start at the start";
+        case PathFault::Kind::WrongGoal: return "the path does not end at the goal";
+        case PathFault::Kind::FirstState: return "the path's first state is in collision";
+        case PathFault::Kind::Segment: break;
+    }
+    const auto c = fcl.find_contact(model.levels.size() - 1, f->config.data());
+    return "segment " + std::to_string(f->segment) + " collides at state " + std::to_string(f->state) + " of " +
+           std::to_string(f->states) + (c ? ": " + describe(model, *c) : std::string());
+}
 
 std::string ompl_levels(const BenchSequence& seq, const std::string& planner) {
     if (planner != "qrrt" && !seq.trivial()) return "";
@@ -156,8 +181,12 @@ std::optional<RunRecord> Executor::run_ompl(const RunSpec& spec) {
     std::ifstream in(out);
     std::stringstream ss;
     ss << in.rdbuf();
-    std::remove(out.c_str());
     const auto j = nlohmann::json::parse(ss.str(), nullptr, false);
+    // OMPL checks edges at the problem's resolution only; qsplan's own paths pass a re-check at ten
+    // times finer (the planner's final validation), so an OMPL path must too before it counts.
+    std::string fault;
+    if (!killed && j.is_object() && !j.contains("error") && j.value("solved", false)) fault = verify_path(p.model, out);
+    std::remove(out.c_str());
     if (killed || j.is_discarded() || !j.is_object() || j.contains("error")) {
         r.stop = "error";
         r.error = killed ? "qsplan_ompl overran its time limit and was killed"
@@ -166,8 +195,9 @@ std::optional<RunRecord> Executor::run_ompl(const RunSpec& spec) {
                  : "qsplan_ompl wrote no result (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
         return r;
     }
-    r.solved = j.value("solved", false);
-    r.stop = r.solved ? "solved" : "time";
+    r.solved = j.value("solved", false) && fault.empty();
+    r.stop = r.solved ? "solved" : fault.empty() ? "time" : "invalid_path";
+    r.path_fault = fault;
     r.time_s = j.value("time_s", 0.0);
     r.simplify_time_s = j.value("simplify_s", 0.0);
     r.collision_checks = j.value("validity_checks", std::uint64_t{0});

@@ -40,6 +40,7 @@ json to_json(const RunRecord& r) {
               {"path_length", r.path_length},
               {"waypoints", r.waypoints}};
     if (!r.error.empty()) j["error"] = r.error;
+    if (!r.path_fault.empty()) j["path_fault"] = r.path_fault;
     return j;
 }
 
@@ -73,6 +74,7 @@ Expected<RunRecord, std::string> record_from_json(const json& j) {
         r.path_length = j.value("path_length", 0.0);
         r.waypoints = j.value("waypoints", std::uint64_t{0});
         r.error = j.value("error", std::string());
+        r.path_fault = j.value("path_fault", std::string());
     } catch (const json::exception& e) {
         return fail(std::string("a run lacks a field or has a wrong type: ") + e.what());
     }

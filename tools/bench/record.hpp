@@ -41,7 +41,7 @@ struct RunRecord {
     double time_limit_s = 0;
     std::uint64_t iteration_limit = 0;
     bool solved = false;
-    std::string stop;               // solved | time limit | iteration limit | interrupted | error
+    std::string stop;               // solved | time | iterations | invalid_path | error
     double time_s = 0;              // solve time, path shortcutting excluded
     double simplify_time_s = 0;
     std::uint64_t iterations = 0;   // GrowQRRT calls (0 for OMPL runs: it does not report them)
@@ -50,6 +50,7 @@ struct RunRecord {
     double path_length = 0;         // final path (0 when unsolved)
     std::uint64_t waypoints = 0;
     std::string error;              // non-empty: the run could not be carried out
+    std::string path_fault;         // an OMPL path that `qsplan verify` rejects: where it fails
 
     [[nodiscard]] std::string key() const;
 };

@@ -155,43 +155,36 @@ int verify(Args args) {
         }
     }
 
-    // The path must join the problem's start and goal.
-    const double* first = path.data();
-    const double* last = path.data() + (waypoints - 1) * stride;
-    if (distance(m, first, model.problem.start.data()) > 1e-9) {
-        std::printf("path invalid: it starts at %s, not at the problem's start %s\n", config_text(first, stride).c_str(),
-                    config_text(model.problem.start.data(), stride).c_str());
-        return 1;
-    }
-    if (distance(m, last, model.problem.goal.data()) > 1e-9) {
-        std::printf("path invalid: it ends at %s, not at the problem's goal %s\n", config_text(last, stride).c_str(),
-                    config_text(model.problem.goal.data(), stride).c_str());
-        return 1;
-    }
-
     FclChecker fcl(model);
-    if (auto c = fcl.find_contact(level, first)) {
-        std::printf("path invalid: its first configuration %s is in collision: %s\n", config_text(first, stride).c_str(),
-                    describe(model, *c).c_str());
-        return 1;
-    }
     const double resolution = fine_resolution(model.problem.settings.resolution);
-    const double step = edge_step(m, resolution);
-    std::uint64_t states = 1;
-    std::vector<double> state;
-    for (std::size_t s = 0; s + 1 < waypoints; ++s) {
-        const double* a = path.data() + s * stride;
-        const double* b = a + stride;
-        std::uint32_t n = 0;
-        const std::uint32_t bad = first_colliding_state(fcl, m, level, a, b, step, n, state);
-        if (bad == 0) {
-            states += n;
-            continue;
+    std::uint64_t states = 0;
+    const auto fault = check_path(fcl, m, level, path, model.problem.start.data(), model.problem.goal.data(),
+                                  edge_step(m, resolution), &states);
+    if (fault) {
+        const std::string at = config_text(fault->config.data(), stride);
+        const auto contact = [&] {
+            const auto c = fcl.find_contact(level, fault->config.data());
+            return c ? describe(model, *c) : std::string("in collision");
+        };
+        switch (fault->kind) {
+            case PathFault::Kind::Empty: break;  // ruled out above
+            case PathFault::Kind::WrongStart:
+                std::printf("path invalid: it starts at %s, not at the problem's start %s\n", at.c_str(),
+                            config_text(model.problem.start.data(), stride).c_str());
+                break;
+            case PathFault::Kind::WrongGoal:
+                std::printf("path invalid: it ends at %s, not at the problem's goal %s\n", at.c_str(),
+                            config_text(model.problem.goal.data(), stride).c_str());
+                break;
+            case PathFault::Kind::FirstState:
+                std::printf("path invalid: its first configuration %s is in collision: %s\n", at.c_str(), contact().c_str());
+                break;
+            case PathFault::Kind::Segment:
+                std::printf("path invalid: segment %zu (waypoint %zu -> %zu) collides at state %u of %u: %s: %s\n",
+                            fault->segment, fault->segment, fault->segment + 1, fault->state, fault->states, at.c_str(),
+                            contact().c_str());
+                break;
         }
-        const auto contact = fcl.find_contact(level, state.data());
-        std::printf("path invalid: segment %zu (waypoint %zu -> %zu) collides at state %u of %u: %s: %s\n", s, s, s + 1,
-                    bad, n, config_text(state.data(), stride).c_str(),
-                    contact ? describe(model, *contact).c_str() : "in collision");
         return 1;
     }
     std::printf("path valid: %zu segments, %llu states checked (FCL, resolution %g)\n", waypoints - 1,
