@@ -4,6 +4,12 @@ set(QS_DSL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/lexer.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/parser.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/printer.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_files.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_values.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_world.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_robot.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_quotients.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_problem.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/compile.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/frontend.cpp
 )

@@ -31,22 +31,20 @@ namespace {
 double number_value(std::string_view s) {
     static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
                                         1e12, 1e13, 1e14, 1e15};
-    std::uint64_t m = 0;
-    int digits = 0, fraction = -1;
-    bool simple = s.size() <= 16;
-    for (std::size_t i = 0; simple && i < s.size(); ++i) {
-        const char c = s[i];
-        if (c >= '0' && c <= '9') {
-            m = m * 10 + static_cast<std::uint64_t>(c - '0');
-            ++digits;
-            if (fraction >= 0) ++fraction;
-        } else if (c == '.' && fraction < 0) {
-            fraction = 0;
-        } else {
-            simple = false;
+    if (s.size() <= 16) {
+        std::uint64_t m = 0;
+        std::size_t dot = s.size();
+        bool simple = true;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const auto d = static_cast<unsigned>(static_cast<unsigned char>(s[i]) - '0');
+            if (d < 10) m = m * 10 + d;
+            else if (s[i] == '.' && dot == s.size()) dot = i;
+            else simple = false;
         }
+        const std::size_t fraction = dot == s.size() ? 0 : s.size() - dot - 1;
+        const std::size_t digits = s.size() - (dot == s.size() ? 0 : 1);
+        if (simple && digits <= 15) return static_cast<double>(m) / kPow10[fraction];
     }
-    if (simple && digits <= 15) return static_cast<double>(m) / kPow10[fraction < 0 ? 0 : fraction];
     double v = 0;
     const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
     if (r.ec != std::errc()) v = 0;  // the lexer let only underflow through
@@ -127,26 +125,34 @@ private:
     NodeId finish(NodeKind kind, std::uint8_t op, std::uint32_t b, std::uint32_t e, std::size_t mark,
                   double number = 0, std::uint16_t depth = 0) {
         const auto id = static_cast<NodeId>(tr_.nodes.size());
-        Node n;
-        n.kind = kind;
-        n.op = op;
-        n.depth = depth;
-        n.begin = b;
-        n.end = e;
+        std::uint32_t kids_begin = 0, kids_count = 0;
         if (kind == NodeKind::Number) {
-            n.kids_begin = static_cast<std::uint32_t>(tr_.numbers.size());
+            kids_begin = static_cast<std::uint32_t>(tr_.numbers.size());
             tr_.numbers.push_back(number);
         } else {
-            n.kids_begin = static_cast<std::uint32_t>(tr_.kids.size());
-            n.kids_count = static_cast<std::uint32_t>(scratch_.size() - mark);
-            for (std::size_t i = mark; i < scratch_.size(); ++i) tr_.kids.push_back(scratch_[i]);
-            scratch_.resize(mark);
+            kids_begin = static_cast<std::uint32_t>(tr_.kids.size());
+            kids_count = static_cast<std::uint32_t>(scratch_.size() - mark);
+            if (kids_count != 0) {
+                // Most nodes have one to three children: a short loop beats a call to memmove.
+                if (kids_count <= 4)
+                    for (std::size_t i = mark; i < scratch_.size(); ++i) tr_.kids.push_back(scratch_[i]);
+                else
+                    tr_.kids.insert(tr_.kids.end(), scratch_.begin() + static_cast<std::ptrdiff_t>(mark), scratch_.end());
+                scratch_.resize(mark);
+            }
         }
-        tr_.nodes.push_back(n);
+        tr_.nodes.push_back(Node{kind, op, depth, b, e, kids_begin, kids_count});
         return id;
     }
+    // A node without children (Word, Punct, String, Name, Pi, Number) for the current token.
     NodeId leaf(NodeKind kind, std::uint8_t op = 0, double number = 0) {
-        const NodeId id = finish(kind, op, t_.begin[pos_], t_.end[pos_], scratch_.size(), number, 1);
+        const auto id = static_cast<NodeId>(tr_.nodes.size());
+        std::uint32_t kids_begin = static_cast<std::uint32_t>(tr_.kids.size());
+        if (kind == NodeKind::Number) {
+            kids_begin = static_cast<std::uint32_t>(tr_.numbers.size());
+            tr_.numbers.push_back(number);
+        }
+        tr_.nodes.push_back(Node{kind, op, 1, t_.begin[pos_], t_.end[pos_], kids_begin, 0});
         ++pos_;
         return id;
     }
@@ -277,7 +283,36 @@ private:
         return error_node();
     }
 
+    // Whether the token at `p` cannot continue an expression (nor make its name a call), so
+    // that a lone number or name before it is the whole expression.
+    bool ends_expression(std::size_t p) const {
+        switch (t_.kind[p]) {
+            case Tok::Plus:
+            case Tok::Minus:
+            case Tok::Star:
+            case Tok::Slash:
+            case Tok::LParen: return false;
+            case Tok::Newline: return paren_ == 0;  // inside parentheses the expression goes on
+            case Tok::Keyword: return t_.kw[p] != Kw::Deg && t_.kw[p] != Kw::Rad;
+            default: return true;
+        }
+    }
+
     NodeId expression(int depth) {
+        // Fast paths for the most common expressions, `x`, `1.5` and `-1.5`; they build the
+        // same nodes as the general path below.
+        const Tok k = peek();
+        if (depth < kMaxNesting) {
+            if ((k == Tok::Number || k == Tok::Ident) && ends_expression(pos_ + 1))
+                return k == Tok::Number ? leaf(NodeKind::Number, 0, number_value(tok_text(pos_))) : leaf(NodeKind::Name);
+            if (k == Tok::Minus && t_.kind[pos_ + 1] == Tok::Number && ends_expression(pos_ + 2)) {
+                const std::uint32_t b = t_.begin[pos_];
+                ++pos_;
+                const NodeId x = leaf(NodeKind::Number, 0, number_value(tok_text(pos_)));
+                scratch_.push_back(x);
+                return finish(NodeKind::Unary, '-', b, tr_.nodes[idx(x)].end, scratch_.size() - 1, 0, 2);
+            }
+        }
         NodeId lhs = unary(depth);
         return binary_rest(lhs, 1, depth);
     }

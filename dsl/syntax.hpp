@@ -2,7 +2,7 @@
 // The syntax tree of one file, as flat arrays indexed by NodeId. The grammar is deliberately
 // uniform: a file is a list of statements; a statement is a list of items (words, names,
 // expressions, vectors, strings, `=` and `..`), optionally ending in a block `{ statements }`.
-// What the words mean is decided by the checker (dsl/compile.cpp), which keeps the parser small,
+// What the words mean is decided by the checker (dsl/checker.hpp), which keeps the parser small,
 // its recovery simple and the canonical printer exact.
 //
 //   File    kids: Stmt...                    Block   kids: Stmt...

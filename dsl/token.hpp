@@ -3,6 +3,9 @@
 // each later stage can point a diagnostic at the exact text.
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <new>
+#include <utility>
 #include <string_view>
 #include <vector>
 
@@ -136,10 +139,31 @@ inline constexpr std::array<std::string_view, static_cast<std::size_t>(Kw::None)
 [[nodiscard]] inline std::string_view text(Kw k) { return kKeywords[static_cast<std::size_t>(k)]; }
 [[nodiscard]] std::string_view describe(Tok t);  // "`)`", "end of line", ...
 
+// Leaves elements uninitialised on resize: the lexer sizes its arrays first and then writes
+// every element it keeps.
+template <class T>
+struct UninitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = UninitAllocator<U>;
+    };
+    UninitAllocator() = default;
+    template <class U>
+    UninitAllocator(const UninitAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+        ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+};
+
 struct Tokens {
-    std::vector<Tok> kind;
-    std::vector<Kw> kw;  // Kw::None unless kind == Keyword
-    std::vector<std::uint32_t> begin, end;
+    std::vector<Tok, UninitAllocator<Tok>> kind;
+    std::vector<Kw, UninitAllocator<Kw>> kw;  // Kw::None unless kind == Keyword
+    std::vector<std::uint32_t, UninitAllocator<std::uint32_t>> begin, end;
 
     [[nodiscard]] std::size_t size() const { return kind.size(); }
 };

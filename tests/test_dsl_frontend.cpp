@@ -91,6 +91,51 @@ TEST_CASE("lexer: numbers, ranges, keywords and spans") {
     CHECK(t.kind[15] == Tok::Eof);
 }
 
+TEST_CASE("keywords: exactly the reserved words, whatever shares their hash slot") {
+    using qs::dsl::Kw;
+    for (std::size_t k = 0; k < qs::dsl::kKeywords.size(); ++k) {
+        const std::string_view w = qs::dsl::kKeywords[k];
+        CHECK(qs::dsl::keyword(w) == static_cast<Kw>(k));
+        // Every word one byte away from a keyword (same length) is a name.
+        for (std::size_t i = 0; i < w.size(); ++i)
+            for (char c = 'a'; c <= 'z'; ++c) {
+                std::string v(w);
+                v[i] = c;
+                const Kw found = qs::dsl::keyword(v);
+                CAPTURE(v);
+                CHECK((found == Kw::None || qs::dsl::text(found) == v));
+            }
+    }
+    // All lowercase words of up to three letters: "ok" and "bol" share slots with `at` and `rot`.
+    std::string v;
+    const auto check_word = [&] {
+        const Kw found = qs::dsl::keyword(v);
+        const bool reserved = std::find(qs::dsl::kKeywords.begin(), qs::dsl::kKeywords.end(), v) != qs::dsl::kKeywords.end();
+        CAPTURE(v);
+        REQUIRE((found != Kw::None) == reserved);
+        if (reserved) REQUIRE(qs::dsl::text(found) == v);
+    };
+    for (char a = 'a'; a <= 'z'; ++a) {
+        v.assign(1, a);
+        check_word();
+        for (char b = 'a'; b <= 'z'; ++b) {
+            v.assign({a, b});
+            check_word();
+            for (char c = 'a'; c <= 'z'; ++c) {
+                v.assign({a, b, c});
+                check_word();
+            }
+        }
+    }
+    qs::dsl::DiagSink sink;
+    const auto t = qs::dsl::lex("ok bol at rot", 0, sink);
+    REQUIRE(t.size() == 5);
+    CHECK(t.kind[0] == qs::dsl::Tok::Ident);
+    CHECK(t.kind[1] == qs::dsl::Tok::Ident);
+    CHECK(t.kw[2] == Kw::At);
+    CHECK(t.kw[3] == Kw::Rot);
+}
+
 TEST_CASE("number literals are read correctly rounded (fast path and from_chars agree)") {
     std::uint64_t s = 12345;
     for (int i = 0; i < 20000; ++i) {

@@ -1,0 +1,242 @@
+// The problem: start, goal, sequences and planner settings.
+#include "dsl/checker.hpp"
+
+namespace qs::dsl::check {
+
+bool Checker::configuration(Cursor& c, NodeId word, std::vector<double>& out) {
+    const Tree& t = *c.t;
+    const Chain& ch = model_.chain;
+    const Level& full = model_.full_level();
+    std::vector<std::string> names;
+    if (ch.base == BaseKind::Planar) names = {"x", "y", "theta"};
+    if (ch.base == BaseKind::Spatial) names = {"x", "y", "z", "roll", "pitch", "yaw"};
+    for (std::size_t j = 0; j < ch.links(); ++j)
+        if (ch.joint_kind[j] != JointKind::Fixed) names.push_back(ch.link_name[j]);
+    const NodeId vn = c.peek();
+    std::vector<Span> spans;
+    const auto v = values(c, word, "a configuration", 0, &spans);
+    if (!v) return false;
+    const std::string what(t.text_of(word));
+    if (v->size() != names.size()) {
+        std::string list;
+        for (std::size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + names[i];
+        error(t.span(vn), what + " has " + std::to_string(v->size()) + " values; robot " + quote(robot_name_) + " needs " +
+                              std::to_string(names.size()),
+              "the order is (" + list + ")" + (ch.links() > full.joint_dofs ? "; fixed joints take no value" : ""));
+        return false;
+    }
+    const std::size_t nb = ch.base == BaseKind::Planar ? 3 : ch.base == BaseKind::Spatial ? 6 : 0;
+    const double plo[] = {ch.position_lower.x, ch.position_lower.y, ch.position_lower.z};
+    const double phi[] = {ch.position_upper.x, ch.position_upper.y, ch.position_upper.z};
+    const std::size_t npos = ch.base == BaseKind::Planar ? 2 : ch.base == BaseKind::Spatial ? 3 : 0;
+    auto outside = [&](std::size_t i, double lo, double hi, const char* kind) {
+        const double x = (*v)[i];
+        if (x >= lo - 1e-9 && x <= hi + 1e-9) return false;
+        error(spans[i], what + " is outside the " + kind + ": " + names[i] + " = " + fmt(x) + " is not in [" + fmt(lo) + ", " + fmt(hi) + "]",
+              std::string(kind) == "bounds" ? "the base's bounds default to the world's" : "");
+        return true;
+    };
+    for (std::size_t i = 0; i < npos; ++i)
+        if (outside(i, plo[i], phi[i], "bounds")) return false;
+    out.clear();
+    if (ch.base == BaseKind::Planar) {
+        out = {(*v)[0], (*v)[1], std::remainder((*v)[2], 2 * kPi)};
+    } else if (ch.base == BaseKind::Spatial) {
+        const Quat q = quat_from_rpy((*v)[3], (*v)[4], (*v)[5]);
+        out = {(*v)[0], (*v)[1], (*v)[2], q.x, q.y, q.z, q.w};
+    }
+    std::size_t i = nb;
+    for (std::size_t j = 0; j < ch.links(); ++j) {
+        if (ch.joint_kind[j] == JointKind::Fixed) continue;
+        double x = (*v)[i];
+        if (ch.joint_kind[j] == JointKind::Continuous) x = std::remainder(x, 2 * kPi);
+        else if (outside(i, ch.joint_lower[j], ch.joint_upper[j], "joint limits")) return false;
+        else x = std::clamp(x, ch.joint_lower[j], ch.joint_upper[j]);
+        out.push_back(x);
+        ++i;
+    }
+    return true;
+}
+
+void Checker::problem(const Deferred& d) {
+    const Tree& t = *d.tree;
+    Cursor c = enter(d);
+    const auto blk = block(c, c.items[0], "the problem");
+    if (!blk || !end_of(c, "the problem's block")) return;
+    Problem& pr = model_.problem;
+    Settings& s = pr.settings;
+    bool have_start = false, have_goal = false;
+    Span goal_span;
+    std::vector<Kw> seen;
+    std::vector<std::string_view> level_names;
+    for (const Level& l : model_.levels) level_names.push_back(l.name);
+    const std::vector<Kw> allowed = {Kw::Robot, Kw::Start, Kw::Goal, Kw::Sequence, Kw::Range, Kw::GoalBias,
+                                     Kw::Resolution, Kw::Time, Kw::Iterations, Kw::Seed, Kw::Simplify};
+    const bool intact = clauses(t, *blk, [] { return std::string_view("the problem"); }, allowed, [&](Cursor& p, NodeId w) {
+        const Kw k = t.word(w);
+        if (k != Kw::Sequence) {
+            if (std::find(seen.begin(), seen.end(), k) != seen.end()) {
+                error(t.span(w), quote(text(k)) + " is given twice in the problem");
+                return false;
+            }
+            seen.push_back(k);
+        }
+        switch (k) {
+            case Kw::Robot:
+                if (p.peek_kind() == NodeKind::Name) {
+                    p.next();  // chosen earlier
+                    return true;
+                }
+                return name(p, w, "a robot name").has_value();
+            case Kw::Start: return (have_start = configuration(p, w, pr.start));
+            case Kw::Goal:
+                goal_span = p.done() ? item_span(p, w) : t.span(p.peek());
+                return (have_goal = configuration(p, w, pr.goal));
+            case Kw::Sequence: return sequence(p, w, level_names);
+            case Kw::Range: {
+                const auto v = positive(p, w, "the range", true);
+                if (v) s.range = *v;
+                return v.has_value();
+            }
+            case Kw::GoalBias: {
+                const NodeId n = p.peek();
+                const auto v = number(p, w, "the goal bias");
+                if (!v) return false;
+                if (*v < 0 || *v > 1) {
+                    error(t.span(n), "the goal bias is a probability from 0 to 1, found " + fmt(*v));
+                    return false;
+                }
+                s.goal_bias = *v;
+                return true;
+            }
+            case Kw::Resolution: {
+                const NodeId n = p.peek();
+                const auto v = number(p, w, "the resolution");
+                if (!v) return false;
+                if (*v <= 0 || *v > 1) {
+                    error(t.span(n), "the resolution is a fraction of the level's extent, above 0 and at most 1, found " + fmt(*v),
+                          "OMPL's default is 0.01");
+                    return false;
+                }
+                s.resolution = *v;
+                return true;
+            }
+            case Kw::Time: {
+                const auto v = positive(p, w, "the time limit");
+                if (!v) return false;
+                double scale = 1;
+                if (p.peek_word() == Kw::Ms) scale = 1e-3;
+                if (p.peek_word() == Kw::Ms || p.peek_word() == Kw::S) p.next();
+                s.time_limit = *v * scale;
+                return true;
+            }
+            case Kw::Iterations: {
+                const auto v = integer(p, w, "the iteration limit", 0, kMaxInteger);
+                if (v) s.iteration_limit = static_cast<std::uint64_t>(*v);
+                return v.has_value();
+            }
+            case Kw::Seed: {
+                const auto v = integer(p, w, "the seed", 0, kMaxInteger);
+                if (v) s.seed = static_cast<std::uint64_t>(*v);
+                return v.has_value();
+            }
+            default: {
+                const Kw v = p.peek_word();
+                if (v != Kw::On && v != Kw::Off) {
+                    error(p.done() ? item_span(p, w) : t.span(p.peek()), "expected `on` or `off` after `simplify`");
+                    return false;
+                }
+                p.next();
+                s.simplify = v == Kw::On;
+                return true;
+            }
+        }
+    });
+    if (!intact) return;
+    if (have_start && have_goal && pr.start == pr.goal)
+        error(goal_span, "the goal equals the start: there is nothing to plan");
+    if (!have_start && std::find(seen.begin(), seen.end(), Kw::Start) == seen.end())
+        error(t.span(c.items[0]), "the problem has no `start`");
+    if (!have_goal && std::find(seen.begin(), seen.end(), Kw::Goal) == seen.end())
+        error(t.span(c.items[0]), "the problem has no `goal`");
+    if (pr.sequences.empty()) {
+        Sequence q;
+        q.levels = {static_cast<std::uint16_t>(model_.levels.size() - 1)};
+        q.name = "QRRT_(" + std::to_string(model_.full_level().dimension) + ")";
+        pr.sequences.push_back(std::move(q));
+    }
+}
+
+bool Checker::sequence(Cursor& c, NodeId word, const std::vector<std::string_view>& level_names) {
+    const Tree& t = *c.t;
+    Sequence q;
+    const auto items = c.items;
+    // `sequence NAME = L...` or `sequence L...`
+    if (c.i + 1 < items.size() && t.kind_of(items[c.i + 1]) == NodeKind::Punct &&
+        static_cast<Tok>(t.op_of(items[c.i + 1])) == Tok::Equals) {
+        const auto nm = name(c, word, "a sequence name");
+        if (!nm) return false;
+        q.name = std::string(*nm);
+        c.next();
+    }
+    if (c.done()) {
+        error(item_span(c, c.items[c.i - 1]), "expected the sequence's levels, ending with " + quote(robot_name_));
+        return false;
+    }
+    std::vector<NodeId> nodes;
+    while (!c.done()) {
+        const NodeId n = c.peek();
+        if (t.kind_of(n) != NodeKind::Name) {
+            error(t.span(n), "expected a level name, found " + describe_item(t, n),
+                  "the levels are " + [&] {
+                      std::string s;
+                      for (std::size_t i = 0; i < level_names.size(); ++i) {
+                          if (i) s += ' ';
+                          s += level_names[i];
+                      }
+                      return s;
+                  }());
+            return false;
+        }
+        c.next();
+        const std::string_view s = t.text_of(n);
+        const auto it = std::find(level_names.begin(), level_names.end(), s);
+        if (it == level_names.end()) {
+            error(t.span(n), "unknown level " + quote(s), did_you_mean(s, level_names));
+            return false;
+        }
+        const auto li = static_cast<std::uint16_t>(it - level_names.begin());
+        if (!q.levels.empty() && li <= q.levels.back()) {
+            const Level& prev = model_.levels[q.levels.back()];
+            const Level& cur = model_.levels[li];
+            error(t.span(n), li == q.levels.back() ? "level " + quote(s) + " is listed twice"
+                                                    : quote(s) + " (dimension " + std::to_string(cur.dimension) + ") cannot follow " +
+                                                          quote(prev.name) + " (dimension " + std::to_string(prev.dimension) + ")",
+                  "a sequence lists simplifications from the smallest up, each nested in the next");
+            return false;
+        }
+        q.levels.push_back(li);
+        nodes.push_back(n);
+    }
+    if (q.levels.back() + 1u != model_.levels.size()) {
+        error(t.span(nodes.back()), "a sequence must end with the full robot " + quote(robot_name_),
+              "append `" + robot_name_ + "`");
+        return false;
+    }
+    if (q.name.empty()) {
+        q.name = "QRRT_(";
+        for (std::size_t i = 0; i < q.levels.size(); ++i)
+            q.name += (i ? "," : "") + std::to_string(model_.levels[q.levels[i]].dimension);
+        q.name += ")";
+    }
+    for (const Sequence& o : model_.problem.sequences)
+        if (o.name == q.name) {
+            error(t.span(word), "a second sequence named " + quote(q.name),
+                  o.levels == q.levels ? "it lists the same levels; say it once" : "name it: `sequence NAME = ...`");
+            return false;
+        }
+    model_.problem.sequences.push_back(std::move(q));
+    return true;
+}
+
+}  // namespace qs::dsl::check
