@@ -7,7 +7,12 @@
 # values 0.34 ... 0.25 and 0.125 ... 0.115 all compile and are solvable (the disk fits for
 # alpha >= 0.1). Start and goal sit high on either side of the wall (y = 2, the opening at
 # y = 0), so they never see each other through the opening, and the goal faces the other way.
+# The paper's claim at alpha = 0.115 (QRRT_24 about an order of magnitude faster than QRRT_4) is
+# not reproduced here: sweeping the wall's thickness (0.1 ... 1.6) and the link's length (`arm`,
+# 0.4 ... 1.2) gave speed-ups (QRRT_4 mean time / QRRT_24 mean time) between 0.2 and 3.9, and
+# plain RRT solved every run within about 12 s (EXPERIMENTS.md, Scene calibration).
 let alpha = 0.115
+let arm = 0.4           # the link's capsule length (radius 0.04)
 let wall = 0.6          # the wall's thickness: a longer passage is a narrower one in C-space
 
 world plane {
@@ -23,7 +28,7 @@ robot disk_link {
   }
   link l1 {
     joint revolute (-90 deg, 90 deg)
-    body capsule 0.4 radius 0.04
+    body capsule arm radius 0.04
   }
 }
 
