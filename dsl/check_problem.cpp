@@ -14,9 +14,24 @@ bool Checker::configuration(Cursor& c, NodeId word, std::vector<double>& out) {
         if (ch.joint_kind[j] != JointKind::Fixed) names.push_back(ch.link_name[j]);
     const NodeId vn = c.peek();
     std::vector<Span> spans;
-    const auto v = values(c, word, "a configuration", 0, &spans);
+    auto v = values(c, word, "a configuration", 0, &spans);
     if (!v) return false;
     const std::string what(t.text_of(word));
+    // `start (90 deg, 0) rest 0`: the remaining values, so that one file serves every link count.
+    if (c.peek_word() == Kw::Rest) {
+        const NodeId rw = c.next();
+        const NodeId rn = c.peek();
+        const auto fill = number(c, rw, "the value of the remaining coordinates");
+        if (!fill) return false;
+        if (v->size() >= names.size()) {
+            error(t.span(rw), what + " already has " + std::to_string(v->size()) + " values, all that robot " + quote(robot_name_) +
+                                  " has; `rest` would fill none",
+                  "remove `rest` and its value");
+            return false;
+        }
+        v->resize(names.size(), *fill);
+        spans.resize(names.size(), t.span(rn));
+    }
     if (v->size() != names.size()) {
         std::string list;
         for (std::size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + names[i];
