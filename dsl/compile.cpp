@@ -140,6 +140,8 @@ public:
         }
         if (!sink_.full()) check_all();
         if (!sink_.empty()) return fail(resolve(files_, sink_));
+        model_.problem.start_at = locate(start_at_);
+        model_.problem.goal_at = locate(goal_at_);
         for (const Let& l : lets_) model_.constants.push_back({std::string(l.name), l.value});
         return std::move(model_);
     }
@@ -150,6 +152,7 @@ private:
     // The limits in force (dsl::Limits; the documented ones unless the fuzzer lowers them).
     const std::size_t max_links_, max_obstacles_;
     DiagSink sink_;
+    Span start_at_, goal_at_;  // the problem's `start` and `goal` statements
     std::deque<SourceFile> files_;
     std::deque<Tree> trees_;
     std::size_t total_bytes_ = 0;
@@ -332,6 +335,13 @@ private:
     }
 
     void error(Span s, std::string message, std::string help = {}) { sink_.error(s, std::move(message), std::move(help)); }
+
+    SourceLocation locate(Span s) const {
+        DiagSink one;
+        one.error(s, {});
+        Diagnostic d = resolve(files_, one).front();
+        return {std::move(d.file), std::move(d.line_text), d.line, d.column, d.length};
+    }
 
     // The span just after the item (for "expected X after Y").
     static Span item_span(const Cursor& c, NodeId n) {
@@ -1885,10 +1895,15 @@ private:
                         return true;
                     }
                     return name(p, w, "a robot name").has_value();
-                case Kw::Start: return (have_start = configuration(p, w, pr.start));
+                case Kw::Start:
+                    have_start = configuration(p, w, pr.start);
+                    start_at_ = {t.span(w).file, t.span(w).begin, t.span(p.items[p.i - 1]).end};
+                    return have_start;
                 case Kw::Goal:
                     goal_span = p.done() ? item_span(p, w) : t.span(p.peek());
-                    return (have_goal = configuration(p, w, pr.goal));
+                    have_goal = configuration(p, w, pr.goal);
+                    goal_at_ = {t.span(w).file, t.span(w).begin, t.span(p.items[p.i - 1]).end};
+                    return have_goal;
                 case Kw::Sequence: return sequence(p, w, level_names);
                 case Kw::Range: {
                     const auto v = positive(p, w, "the range", true);

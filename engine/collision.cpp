@@ -406,7 +406,8 @@ std::string describe(const Model& model, const Contact& contact) {
     std::size_t k = contact.other;
     if (k < o.box_name.size()) return s + "box " + o.box_name[k];
     k -= o.box_name.size();
-    if (k < o.sphere_name.size()) return s + "sphere " + o.sphere_name[k];
+    // The file's own word: a round obstacle of a plane world is a `disk`.
+    if (k < o.sphere_name.size()) return s + (model.world == WorldKind::Plane ? "disk " : "sphere ") + o.sphere_name[k];
     k -= o.sphere_name.size();
     if (k < o.capsule_name.size()) return s + "capsule " + o.capsule_name[k];
     return s + "obstacle #" + std::to_string(contact.other);

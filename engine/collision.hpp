@@ -20,7 +20,8 @@ struct Contact {
     std::uint32_t other = 0;  // obstacle number, or the other body when `self`
 };
 
-// "body l3 hits box upper" / "body l2 hits body l5 (self-collision)".
+// "body l3 hits box upper" / "body l2 hits body l5 (self-collision)"; round obstacles are
+// "disk" in a plane world and "sphere" in space, as the .qs file calls them.
 [[nodiscard]] std::string describe(const Model& model, const Contact& contact);
 
 class NativeChecker {

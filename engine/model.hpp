@@ -117,8 +117,17 @@ struct Sequence {
     std::vector<std::uint16_t> levels;  // indices into Model::levels, smallest first, full last
 };
 
+// Where a statement is written, for diagnostics raised after compilation (a start or goal in
+// collision): 1-based line and column (bytes), the span's width on that line, the line's text.
+// line 0: unknown (a model built by hand).
+struct SourceLocation {
+    std::string file, line_text;
+    int line = 0, column = 0, length = 0;
+};
+
 struct Problem {
     std::vector<double> start, goal;  // full-space storage coordinates
+    SourceLocation start_at, goal_at; // the `start` and `goal` statements
     std::vector<Sequence> sequences;  // at least one; the first is the default
     Settings settings;
 };

@@ -465,7 +465,7 @@ TEST_CASE("self-collision: a folded arm, described") {
     CHECK(describe(m, *contact) == "body l1 hits body l3 (self-collision)");
 }
 
-TEST_CASE("describe names spheres and capsules by their global numbering") {
+TEST_CASE("describe names disks, spheres and capsules by their global numbering") {
     Model m = toy::planar_arm(2, 1.0, 0.1, kPi, {});
     toy::add_box(m, {10, 10, 0}, {1, 1, 1});
     toy::add_sphere(m, {1.5, 0, 0}, 0.2);
@@ -475,6 +475,9 @@ TEST_CASE("describe names spheres and capsules by their global numbering") {
     const auto contact = c.find_contact(0, q);
     REQUIRE(contact.has_value());
     CHECK(describe(m, *contact) == "body l1 hits capsule capsule1");
+    // In the plane a round obstacle is a disk, as the .qs file calls it; in space a sphere.
+    CHECK(describe(m, {false, 1, 1}) == "body l2 hits disk sphere1");
+    m.world = WorldKind::Space;
     CHECK(describe(m, {false, 1, 1}) == "body l2 hits sphere sphere1");
 }
 

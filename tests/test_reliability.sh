@@ -151,6 +151,21 @@ expect "enclosed start: exit $status, expected 1 (124 is a hang): $(cat "$d/stde
 expect "enclosed start: the message says so" grep -q "^not solved: time limit 2 s reached" "$d/stdout"
 expect "enclosed start, time limit 2 s: took $elapsed ms" test "$elapsed" -lt 20000
 
+# A start or goal in collision is bad input for `qsplan bench` as for a plan: exit 2 before any
+# run, with the statement's file:line:column, the body and the obstacle (tests/bad has the plan
+# cases), and for each point of a sweep.
+d="$work/bench_hit"; mkdir -p "$d"
+(cd "$root" && "$qsplan" bench tests/bad/151_start_in_collision.qs --runs 1 --no-progress --out "$d/out") > "$d/stdout" 2> "$d/stderr"
+status=$?
+expect "bench, start in collision: exit $status, expected 2" test "$status" -eq 2
+expect "bench, start in collision: located: $(cat "$d/stderr")" \
+  grep -q "^tests/bad/151_start_in_collision.qs:21:3: error: start is in collision: body base hits box wall$" "$d/stderr"
+(cd "$root" && "$qsplan" bench tests/bad/168_set_target.qs --runs 1 --no-progress --sweep alpha=0.2:8:7.8 --out "$d/out") > "$d/stdout" 2> "$d/stderr"
+status=$?
+expect "bench sweep, start in collision at one point: exit $status, expected 2" test "$status" -eq 2
+expect "bench sweep, start in collision at one point: located, with the point: $(cat "$d/stderr")" \
+  grep -q "^tests/bad/168_set_target.qs:22:3: error: start is in collision with alpha=8: body base hits box wall$" "$d/stderr"
+
 echo "== interruption"
 for sig in INT TERM; do
   for checker in native fcl; do
@@ -222,14 +237,75 @@ expect "render past the file size limit: a message" grep -q "cannot write .*old.
 expect "render past the file size limit: the old file is kept" test "$(cat "$d/old.svg")" == OLD
 expect "failed writes: no temporary file" only_files "$d" "ok.json old.json old.svg "
 
-# A device node as the output (`--out /dev/null`, as root): the output must go into it, not
-# replace it by a regular file. Shown on a copy of /dev/null made here, never on /dev/null.
-if [[ $(id -u) == 0 ]] && mknod "$work/null" c 1 3 2> /dev/null; then
-  "$qsplan" "$faults/open_field.qs" --out "$work/null" > /dev/null 2>&1
-  known_gap "engine/atomic_file.cpp: --out onto a character device renames a regular file over the device node" \
-    test -c "$work/null"
-  rm -f "$work/null"
+# Every message names the user's PATH, never the temporary file beside it.
+"$qsplan" "$faults/open_field.qs" --out "$d/missing/out.json" > /dev/null 2> "$work/err"
+expect "--out into a missing directory: the message names PATH, not PATH.tmp.PID: $(cat "$work/err")" \
+  grep -q "^qsplan: cannot create $d/missing/out.json: No such file or directory$" "$work/err"
+(trap '' XFSZ; ulimit -f 1; exec "$qsplan" "$faults/open_field.qs" --out "$d/old.json") > /dev/null 2> "$work/err"
+expect "--out past the file size limit: the message names PATH, not PATH.tmp.PID: $(cat "$work/err")" \
+  grep -q "^qsplan: cannot write $d/old.json: File too large$" "$work/err"
+# A directory the user may not write to (as root: run as nobody, since root may write anywhere).
+as_other=()
+[[ $(id -u) == 0 ]] && command -v setpriv > /dev/null && as_other=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+if [[ $(id -u) != 0 || ${#as_other[@]} -gt 0 ]]; then
+  mkdir "$work/locked"; chmod 555 "$work/locked"; chmod 755 "$work"
+  "${as_other[@]}" "$qsplan" "$faults/open_field.qs" --out "$work/locked/out.json" > /dev/null 2> "$work/err"
+  status=$?
+  expect "--out into a read-only directory: exit $status, expected 2" test "$status" -eq 2
+  expect "--out into a read-only directory: the message names PATH: $(cat "$work/err")" \
+    grep -q "^qsplan: cannot create $work/locked/out.json: Permission denied$" "$work/err"
+  expect "--out into a read-only directory: nothing made" test -z "$(ls -A "$work/locked")"
 fi
+
+# A replaced file keeps its permissions; a symbolic link to a file stays a link, and its
+# target gets the new text.
+cp "$d/ok.json" "$d/mode.json"; chmod 600 "$d/mode.json"
+"$qsplan" "$faults/open_field.qs" --out "$d/mode.json" > /dev/null 2> "$work/err"
+expect "--out over a mode 600 file: it stays 600 (got $(stat -c %a "$d/mode.json"))" test "$(stat -c %a "$d/mode.json")" == 600
+echo "OLD" > "$d/target.json"; ln -s target.json "$d/link.json"
+"$qsplan" "$faults/open_field.qs" --out "$d/link.json" > /dev/null 2> "$work/err"
+status=$?
+expect "--out through a symbolic link: exit $status, expected 0: $(cat "$work/err")" test "$status" -eq 0
+expect "--out through a symbolic link: the link stays a link" test -L "$d/link.json"
+expect "--out through a symbolic link: its target has the result" grep -q '"solved": true' "$d/target.json"
+expect "--out through a symbolic link: no temporary file" only_files "$d" "link.json mode.json ok.json old.json old.svg target.json "
+rm -f "$d/mode.json" "$d/link.json" "$d/target.json"
+
+# A character device as the output (`--out /dev/null`, which as root could be replaced): the
+# text goes into the device, which stays a device. Shown on a copy of /dev/null made here (as
+# root), never on /dev/null itself; without root, on /dev/null, which the user cannot replace.
+null=/dev/null
+[[ $(id -u) == 0 ]] && mknod "$work/null" c 1 3 2> /dev/null && null="$work/null"
+if [[ $null != /dev/null || $(id -u) != 0 ]]; then
+  "$qsplan" "$faults/open_field.qs" --out "$null" > /dev/null 2> "$work/err"
+  status=$?
+  expect "--out onto a character device: exit $status, expected 0: $(cat "$work/err")" test "$status" -eq 0
+  expect "--out onto a character device: it is still a character device" test -c "$null"
+  expect "--out onto a character device: no temporary file beside it" \
+    test -z "$(find "$(dirname "$null")" -maxdepth 1 -name "$(basename "$null").tmp.*" -print -quit)"
+  [[ $null != /dev/null ]] && rm -f "$null"
+fi
+# A FIFO as the output: the whole result goes down it, and it stays a FIFO.
+mkfifo "$work/pipe"
+timeout 60 cat "$work/pipe" > "$work/piped.json" &
+reader=$!
+timeout 60 "$qsplan" "$faults/open_field.qs" --out "$work/pipe" > /dev/null 2> "$work/err"
+status=$?
+wait "$reader"
+expect "--out onto a FIFO: exit $status, expected 0: $(cat "$work/err")" test "$status" -eq 0
+expect "--out onto a FIFO: it is still a FIFO" test -p "$work/pipe"
+expect "--out onto a FIFO: the reader got the whole result" \
+  python3 -c "import json,sys; sys.exit(json.load(open(sys.argv[1]))['solved'] is not True)" "$work/piped.json"
+rm -f "$work/pipe" "$work/piped.json"
+# A socket is neither a file to replace nor a stream to write: refused, and left alone.
+python3 -c "import socket,sys; socket.socket(socket.AF_UNIX).bind(sys.argv[1])" "$work/sock"
+"$qsplan" "$faults/open_field.qs" --out "$work/sock" > /dev/null 2> "$work/err"
+status=$?
+expect "--out onto a socket: exit $status, expected 2" test "$status" -eq 2
+expect "--out onto a socket: a message: $(cat "$work/err")" \
+  grep -q "^qsplan: cannot write $work/sock: it is neither a regular file, a character device nor a FIFO$" "$work/err"
+expect "--out onto a socket: it is still a socket" test -S "$work/sock"
+rm -f "$work/sock"
 
 # The render that can be written is whole.
 "$qsplan" render "$faults/open_field.qs" --path "$d/ok.json" -o "$d/scene.svg" > /dev/null 2> "$work/err"

@@ -6,6 +6,7 @@ add_executable(qsplan
   qsplan/cmd_verify.cpp
   qsplan/cmd_render.cpp
   qsplan/cmd_bench.cpp
+  qsplan/endpoints.cpp
   qsplan/path_json.cpp
   qsplan/interrupt.cpp
 )

@@ -7,8 +7,11 @@
 # the user may not read, a path through a regular file, a symlink loop.
 #
 # usage: run_bad.sh PATH/TO/qsplan
+# The time bound is on CPU time (`ulimit -t`), so that a loaded machine cannot fail a row that
+# does its work in time; a wall-clock limit five times as long catches a run blocked without
+# spending CPU.
 # QS_SANITIZED=1 (set by CTest in the sanitizer build): no `ulimit -v` (ASan reserves terabytes
-# of virtual memory) and five times the time limit. QS_BAD_JOBS: rows run at once (2).
+# of virtual memory) and five times the time limits. QS_BAD_JOBS: rows run at once (2).
 set -uo pipefail
 qsplan=$(realpath "$1")
 here=$(cd "$(dirname "$0")" && pwd)
@@ -20,6 +23,7 @@ chmod 755 "$work"  # the unreadable case runs as another user
 sanitized=${QS_SANITIZED:-0}
 limit_s=60
 [[ $sanitized == 1 ]] && limit_s=300
+wall_s=$((5 * limit_s))
 memory_kb=$((4 * 1024 * 1024))
 
 gen="$work/gen"
@@ -47,9 +51,9 @@ run() {
   local start end
   start=$(date +%s%N)
   if [[ $sanitized == 1 ]]; then
-    timeout -k 2 "$limit_s" "$@" > "$dir/stdout" 2> "$dir/stderr" < /dev/null
+    (ulimit -t "$limit_s"; exec timeout -k 2 "$wall_s" "$@") > "$dir/stdout" 2> "$dir/stderr" < /dev/null
   else
-    (ulimit -v "$memory_kb"; exec timeout -k 2 "$limit_s" "$@") > "$dir/stdout" 2> "$dir/stderr" < /dev/null
+    (ulimit -v "$memory_kb"; ulimit -t "$limit_s"; exec timeout -k 2 "$wall_s" "$@") > "$dir/stdout" 2> "$dir/stderr" < /dev/null
   fi
   status=$?
   end=$(date +%s%N)
@@ -62,8 +66,9 @@ run() {
 check_output() {
   local what=$1 err
   err=$(tr -d '\0' < "$dir/stderr")
-  if ((status == 124 || status == 137)); then
-    ok=0; why="$what: timed out after ${limit_s} s"; return
+  # 124: timeout's wall-clock limit; 137 and 152: SIGKILL or SIGXCPU, the CPU limit.
+  if ((status == 124 || status == 137 || status == 152)); then
+    ok=0; why="$what: over the time limit (${limit_s} s of CPU or ${wall_s} s of wall time)"; return
   fi
   if ((status > 2)); then
     ok=0; why="$what: exit status $status (a crash or a signal): $(head -c 400 <<< "$err")"; return
@@ -89,6 +94,13 @@ check_output() {
     caret=$(sed -n "$((n + 2))p" <<< "$err")
     if ! grep -qE '^[[:space:]]*(\.\.\.)?[[:space:]]*\^+$' <<< "$caret"; then
       ok=0; why="$what: no caret line under \"$head\": got \"$caret\""; return
+    fi
+    if [[ $note == help:* ]]; then
+      local help
+      help=$(sed -n "$((n + 3))p" <<< "$err")
+      if [[ $help != "  help: "* || $help != *"${note#help: }"* ]]; then
+        ok=0; why="$what: no \"help: ...${note#help: }...\" under the caret: got \"$help\""; return
+      fi
     fi
   fi
 }

@@ -48,7 +48,9 @@ python3 "$here/compare.py" "$work/ref" "$work/cut"
 
 # Resuming a finished bench runs nothing and changes nothing.
 before=$(md5sum < "$work/cut/runs.jsonl")
-"$qsplan" "${args[@]}" --out "$work/cut" --resume | grep -q "(0 new)"
+# (Read whole, not piped into `grep -q`, which may quit before qsplan's last write: SIGPIPE.)
+resumed=$("$qsplan" "${args[@]}" --out "$work/cut" --resume)
+grep -qF "(0 new)" <<< "$resumed"
 [[ "$(md5sum < "$work/cut/runs.jsonl")" == "$before" ]]
 
 # A different bench in the same directory is refused, and so is starting over without --force.

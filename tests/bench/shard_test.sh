@@ -25,7 +25,10 @@ for f in ompl_post_r=0.1.log ompl_post_r=0.15.log runtime_vs_dof.svg histogram.s
 done
 
 # A missing shard is reported, and shards of another bench are refused.
-"$qsplan" bench --merge --out "$work/partial" "$work/shard1" "$work/shard2" 2>&1 | grep -q "missing"
+# (Read whole, not piped into `grep -q`: grep quits at the match on stderr, and the flush of
+# stdout at exit would then die of SIGPIPE, which pipefail reports.)
+partial=$("$qsplan" bench --merge --out "$work/partial" "$work/shard1" "$work/shard2" 2>&1)
+grep -q "missing" <<< "$partial"
 "$qsplan" bench "$here/tiny.qs" --runs 5 --no-progress --shard 1/3 --out "$work/other" > /dev/null
 if "$qsplan" bench --merge --out "$work/bad" "$work/shard1" "$work/other" > /dev/null 2>&1; then
   echo "merging shards of different benches was accepted"; exit 1

@@ -29,6 +29,7 @@
 #include "tools/bench/runner.hpp"
 #include "tools/bench/sweep.hpp"
 #include "tools/qsplan/commands.hpp"
+#include "tools/qsplan/endpoints.hpp"
 #include "tools/qsplan/interrupt.hpp"
 
 namespace qs::cli {
@@ -410,12 +411,12 @@ int bench(Args args) {
         {
             NativeChecker checker(*model);
             const std::size_t full = model->levels.size() - 1;
-            const bool start_free = checker.is_free(full, model->problem.start.data());
-            const bool goal_free = checker.is_free(full, model->problem.goal.data());
-            if (!start_free || !goal_free) {
-                std::fprintf(stderr, "qsplan bench: %s%s: the %s is in collision\n", o.file.c_str(),
-                             a.label.empty() ? "" : (" with " + a.label).c_str(), start_free ? "goal" : "start");
-                return 2;
+            for (const char* what : {"start", "goal"}) {
+                const auto& q = what[0] == 's' ? model->problem.start : model->problem.goal;
+                if (const auto c = checker.find_contact(full, q.data())) {
+                    std::fputs(endpoint_collision(*model, what, *c, a.label.empty() ? "" : "with " + a.label).c_str(), stderr);
+                    return 2;
+                }
             }
         }
         p.assignment = std::move(a);

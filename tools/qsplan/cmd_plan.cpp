@@ -20,6 +20,7 @@
 #include "engine/qrrt.hpp"
 #include "engine/space.hpp"
 #include "tools/qsplan/commands.hpp"
+#include "tools/qsplan/endpoints.hpp"
 #include "tools/qsplan/interrupt.hpp"
 
 namespace qs::cli {
@@ -110,11 +111,11 @@ std::string sequence_text(const Model& m, const Sequence& s) {
     return t;
 }
 
-// The start or goal in collision, as "start is in collision: body l3 hits box upper".
+// The start or goal in collision, located at its statement (tools/qsplan/endpoints.hpp).
 template <class Checker>
 std::optional<std::string> endpoint_error(const Model& m, Checker& checker, const char* what, const std::vector<double>& q) {
     const std::size_t full = m.levels.size() - 1;
-    if (auto c = checker.find_contact(full, q.data())) return std::string(what) + " is in collision: " + describe(m, *c);
+    if (auto c = checker.find_contact(full, q.data())) return endpoint_collision(m, what, *c);
     return std::nullopt;
 }
 
@@ -236,7 +237,7 @@ int plan(Args args) {
         auto err = a.checker == "native" ? endpoint_error(model, native, what, *q) : std::nullopt;
         if (!err) err = endpoint_error(model, fcl, what, *q);
         if (err) {
-            std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), err->c_str());
+            std::fputs(err->c_str(), stderr);
             return 2;
         }
     }
