@@ -29,6 +29,8 @@ Expected<Model, Diagnostics> Checker::run(std::string_view path, std::string_vie
     }
     if (!sink_.full()) check_all();
     if (!sink_.empty()) return fail(resolve(files_, sink_));
+    model_.problem.start_at = locate(start_at_);
+    model_.problem.goal_at = locate(goal_at_);
     for (const Let& l : lets_) model_.constants.push_back({std::string(l.name), l.value});
     return std::move(model_);
 }

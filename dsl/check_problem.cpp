@@ -103,10 +103,15 @@ void Checker::problem(const Deferred& d) {
                     return true;
                 }
                 return name(p, w, "a robot name").has_value();
-            case Kw::Start: return (have_start = configuration(p, w, pr.start));
+            case Kw::Start:
+                have_start = configuration(p, w, pr.start);
+                start_at_ = {t.span(w).file, t.span(w).begin, t.span(p.items[p.i - 1]).end};
+                return have_start;
             case Kw::Goal:
                 goal_span = p.done() ? item_span(p, w) : t.span(p.peek());
-                return (have_goal = configuration(p, w, pr.goal));
+                have_goal = configuration(p, w, pr.goal);
+                goal_at_ = {t.span(w).file, t.span(w).begin, t.span(p.items[p.i - 1]).end};
+                return have_goal;
             case Kw::Sequence: return sequence(p, w, level_names);
             case Kw::Range: {
                 const auto v = positive(p, w, "the range", true);

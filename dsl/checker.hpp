@@ -169,6 +169,7 @@ private:
     // The limits in force (dsl::Limits; the documented ones unless the fuzzer lowers them).
     const std::size_t max_links_, max_obstacles_;
     DiagSink sink_;
+    Span start_at_, goal_at_;  // the problem's `start` and `goal` statements
     std::deque<SourceFile> files_;
     std::deque<Tree> trees_;
     std::size_t total_bytes_ = 0;
@@ -217,6 +218,14 @@ private:
     static bool has_error(const Tree& t, NodeId stmt);
 
     void error(Span s, std::string message, std::string help = {}) { sink_.error(s, std::move(message), std::move(help)); }
+
+    // Where a span is written, for diagnostics raised after compilation (a start in collision).
+    SourceLocation locate(Span s) const {
+        DiagSink one;
+        one.error(s, {});
+        Diagnostic d = resolve(files_, one).front();
+        return {std::move(d.file), std::move(d.line_text), d.line, d.column, d.length};
+    }
 
     // The span just after the item (for "expected X after Y").
     static Span item_span(const Cursor& c, NodeId n);

@@ -6,6 +6,7 @@ add_executable(qsplan
   qsplan/cmd_verify.cpp
   qsplan/cmd_render.cpp
   qsplan/cmd_bench.cpp
+  qsplan/endpoints.cpp
   qsplan/interrupt.cpp
 )
 target_link_libraries(qsplan PRIVATE qs_bench qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
