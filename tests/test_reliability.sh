@@ -249,7 +249,10 @@ as_other=()
 [[ $(id -u) == 0 ]] && command -v setpriv > /dev/null && as_other=(setpriv --reuid=65534 --regid=65534 --clear-groups)
 if [[ $(id -u) != 0 || ${#as_other[@]} -gt 0 ]]; then
   mkdir "$work/locked"; chmod 555 "$work/locked"; chmod 755 "$work"
-  "${as_other[@]}" "$qsplan" "$faults/open_field.qs" --out "$work/locked/out.json" > /dev/null 2> "$work/err"
+  # The other user reads its own copy: the checkout may sit in a directory only root can enter
+  # (a fresh `mktemp -d` clone is mode 700).
+  cp "$faults/open_field.qs" "$work/open_field.qs"; chmod 644 "$work/open_field.qs"
+  "${as_other[@]}" "$qsplan" "$work/open_field.qs" --out "$work/locked/out.json" > /dev/null 2> "$work/err"
   status=$?
   expect "--out into a read-only directory: exit $status, expected 2" test "$status" -eq 2
   expect "--out into a read-only directory: the message names PATH: $(cat "$work/err")" \
