@@ -392,23 +392,26 @@ private:
         return error_node();
     }
 
-    NodeId parenthesised(int depth) {
-        const std::size_t open = pos_;
-        const int saved = paren_;
-        ++paren_;
-        ++pos_;
-        const std::size_t mark = scratch_.size();
-        std::uint16_t d = 0;
+    // The comma-separated expressions after the `(` at `open`, through the `)`, pushed on scratch_
+    // above `mark`. On an error the items are dropped and `failed` is the node to return.
+    struct ItemList {
+        NodeId failed = kNoNode;
+        std::uint32_t end = 0;  // the `)`'s end
+        std::uint16_t depth = 0;
         std::size_t count = 0;
+    };
+    ItemList comma_list(std::size_t open, std::size_t mark, int depth) {
+        ItemList l;
         for (;;) {
             const NodeId x = expression(depth + 1);
             scratch_.push_back(x);
-            ++count;
+            ++l.count;
             if (panic_) {
                 scratch_.resize(mark);
-                return x;
+                l.failed = x;
+                return l;
             }
-            d = std::max(d, depth_of(x));
+            l.depth = std::max(l.depth, depth_of(x));
             if (peek() == Tok::Comma) {
                 ++pos_;
                 continue;
@@ -417,14 +420,26 @@ private:
             error_here("expected `,` or `)`, found " + found(),
                        "the `(` at line " + std::to_string(line_of(t_.begin[open])) + " is not closed");
             scratch_.resize(mark);
-            return error_node();
+            l.failed = error_node();
+            return l;
         }
-        const std::uint32_t e = t_.end[pos_];
-        paren_ = saved;
+        l.end = t_.end[pos_];
         ++pos_;  // ')'
-        d = static_cast<std::uint16_t>(d + 1);
+        return l;
+    }
+
+    NodeId parenthesised(int depth) {
+        const std::size_t open = pos_;
+        const int saved = paren_;
+        ++paren_;
+        ++pos_;
+        const std::size_t mark = scratch_.size();
+        const ItemList l = comma_list(open, mark, depth);
+        if (l.failed != kNoNode) return l.failed;
+        paren_ = saved;
+        const auto d = static_cast<std::uint16_t>(l.depth + 1);
         if (d > kMaxNesting) return too_deep();
-        return finish(count == 1 ? NodeKind::Paren : NodeKind::Vector, 0, t_.begin[open], e, mark, 0, d);
+        return finish(l.count == 1 ? NodeKind::Paren : NodeKind::Vector, 0, t_.begin[open], l.end, mark, 0, d);
     }
 
     NodeId call(Fn f, int depth) {
@@ -435,31 +450,12 @@ private:
         ++paren_;
         ++pos_;  // '('
         const std::size_t mark = scratch_.size();
-        std::uint16_t d = 0;
-        for (;;) {
-            const NodeId x = expression(depth + 1);
-            scratch_.push_back(x);
-            if (panic_) {
-                scratch_.resize(mark);
-                return x;
-            }
-            d = std::max(d, depth_of(x));
-            if (peek() == Tok::Comma) {
-                ++pos_;
-                continue;
-            }
-            if (peek() == Tok::RParen) break;
-            error_here("expected `,` or `)`, found " + found(),
-                       "the `(` at line " + std::to_string(line_of(t_.begin[open])) + " is not closed");
-            scratch_.resize(mark);
-            return error_node();
-        }
-        const std::uint32_t e = t_.end[pos_];
+        const ItemList l = comma_list(open, mark, depth);
+        if (l.failed != kNoNode) return l.failed;
         paren_ = saved;
-        ++pos_;
-        d = static_cast<std::uint16_t>(d + 1);
+        const auto d = static_cast<std::uint16_t>(l.depth + 1);
         if (d > kMaxNesting) return too_deep();
-        return finish(NodeKind::Call, static_cast<std::uint8_t>(f), b, e, mark, 0, d);
+        return finish(NodeKind::Call, static_cast<std::uint8_t>(f), b, l.end, mark, 0, d);
     }
 };
 

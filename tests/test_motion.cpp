@@ -35,6 +35,16 @@ struct BandChecker {
     std::uint64_t checks() const { return n; }
 };
 
+// A band around 0.5 in the first of two coordinates, wider than one step, so that some state of
+// an edge across it must land in it.
+BandChecker middle_band(double step) {
+    BandChecker band;
+    band.stride = 2;
+    band.lo = 0.5 - 0.6 * step;
+    band.hi = 0.5 + 0.6 * step;
+    return band;
+}
+
 }  // namespace
 
 TEST_CASE("edge_segments: n = max(1, ceil(d / step))") {
@@ -74,11 +84,8 @@ TEST_CASE("a free edge checks exactly the states i/n, i = 1..n, each once, b fir
 TEST_CASE("a thin band in the middle of a long edge is found after a few states") {
     qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 2, {});
     const qs::Metric m = qs::metric_for(arm.full_level());
-    BandChecker band;
-    band.stride = 2;
     const double step = 0.01;
-    band.lo = 0.5 - 0.6 * step;
-    band.hi = 0.5 + 0.6 * step;  // wider than one step, so some state must land in it
+    BandChecker band = middle_band(step);
     const double a[2] = {0, 0.3}, b[2] = {1, 0.3};
     qs::MotionValidator<BandChecker> motion(m, 0, step);
     CHECK_FALSE(motion.valid(band, a, b));
@@ -101,11 +108,8 @@ TEST_CASE("a thin band in the middle of a long edge is found after a few states"
 TEST_CASE("check_path: a whole path must join start and goal and be free at every state") {
     qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 2, {});
     const qs::Metric m = qs::metric_for(arm.full_level());
-    BandChecker band;
-    band.stride = 2;
     const double step = 0.01;
-    band.lo = 0.5 - 0.6 * step;
-    band.hi = 0.5 + 0.6 * step;
+    BandChecker band = middle_band(step);
     const double start[2] = {0, 0.3}, goal[2] = {1, 0.3};
     // Around the band (coordinate 0 stays below it, then jumps over it on the last segment).
     const std::vector<double> around = {0, 0.3, 0.4, 0.3, 0.4, 0.3, 1, 0.3};
