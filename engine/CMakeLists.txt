@@ -10,7 +10,17 @@ add_library(qs_engine STATIC
   narrowphase.cpp
   broadphase.cpp
   collision.cpp
+  collision_lanes_sse2.cpp
 )
+# The collision checker's lane path for wider registers, one translation unit per instruction
+# set, entered only after a run-time CPU check (collision.cpp): the rest of the build, and so
+# the program on a CPU without them, stays plain x86-64.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_sources(qs_engine PRIVATE collision_lanes_avx2.cpp collision_lanes_avx512.cpp)
+  set_source_files_properties(collision_lanes_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(collision_lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  target_compile_definitions(qs_engine PRIVATE QS_WIDE_LANES=1)
+endif()
 target_include_directories(qs_engine PUBLIC ${PROJECT_SOURCE_DIR} ${TL_EXPECTED_INCLUDE})
 target_link_libraries(qs_engine PUBLIC Threads::Threads)
 set_target_properties(qs_engine PROPERTIES LINKER_LANGUAGE CXX)

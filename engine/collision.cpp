@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "engine/broadphase.hpp"
@@ -78,6 +80,25 @@ struct NativeChecker::Impl {
     // in runs of nearby configurations. It changes only the order of the tests, never the verdict.
     // (The same for obstacle hits cost more than it saved: the body had to be placed twice.)
     std::uint32_t last_pair = kNone;
+
+    // The lane path (collision_lanes.hpp): the model in plain form, its scratch, the entry point.
+    lanes::Model lane_model{};
+    std::vector<lanes::Step> lane_steps;
+    std::vector<lanes::Body> lane_bodies;
+    std::vector<lanes::Obstacle> lane_obstacles;
+    std::vector<std::uint32_t> lane_candidates;
+    std::vector<double> lane_store;
+    double* lane_scratch = nullptr;  // 64-byte aligned into lane_store
+    std::vector<std::uint8_t> lane_level_ok;  // per level: the lane path can take it
+    std::vector<std::uint32_t> lane_joints;   // per level: lanes::Query::joints
+    // Per level, how often a batch's first configuration collides (fixed point, 4096 = always,
+    // a moving average over ~16 batches). When it mostly does (the planar arms: 99.9% of
+    // uniform samples collide, nearly all at the first configuration), that configuration goes
+    // through the scalar path alone: the lane path would fill W lanes to use one. Only the
+    // path changes, never a verdict.
+    std::vector<std::int32_t> first_hit_rate;
+    SimdIsa isa = SimdIsa::Scalar;
+    std::int64_t (*lane_first)(const lanes::Model&, const lanes::Query&) = nullptr;
 
     explicit Impl(const Model& m) {
         const Obstacles& o = m.obstacles;
@@ -156,6 +177,175 @@ struct NativeChecker::Impl {
                 if (v >= 0) v = v * (1 + 1e-9) + 1e-12;
             reach.push_back(std::move(r));
         }
+        init_lanes(m);
+    }
+
+    void init_lanes(const Model& m) {
+        bool ok = m.chain.links() < 64;
+        for (const LinkStep& st : steps) {
+            lanes::Step o{};
+            std::copy(st.next.rot.m, st.next.rot.m + 9, o.next_rot);
+            o.next_pos[0] = st.next.pos.x, o.next_pos[1] = st.next.pos.y, o.next_pos[2] = st.next.pos.z;
+            o.next_rotates = st.next_rotates;
+            o.next_sparsity = st.next_sparsity;
+            o.axis = st.axis;
+            o.sign = st.sign;
+            o.coordinate = st.coordinate;
+            ok = ok && st.axis <= 2 && st.coordinate < 64;  // general axes: the scalar path
+            lane_steps.push_back(o);
+        }
+        const Bodies& b = m.bodies;
+        for (std::size_t i = 0; i < b.size(); ++i) {
+            lanes::Body o{};
+            o.frame = b.frame[i];
+            o.kind = static_cast<std::uint8_t>(b.kind[i]);
+            o.sparse_a = sparse_a[i], o.sparse_b = sparse_b[i];
+            std::copy(local[i].rot.m, local[i].rot.m + 9, o.local_rot);
+            o.local_pos[0] = local[i].pos.x, o.local_pos[1] = local[i].pos.y, o.local_pos[2] = local[i].pos.z;
+            o.half[0] = b.half[i].x, o.half[1] = b.half[i].y, o.half[2] = b.half[i].z;
+            o.radius = b.radius[i];
+            o.a[0] = local_a[i].x, o.a[1] = local_a[i].y, o.a[2] = local_a[i].z;
+            o.b[0] = local_b[i].x, o.b[1] = local_b[i].y, o.b[2] = local_b[i].z;
+            lane_bodies.push_back(o);
+        }
+        for (std::size_t k = 0; k < obstacles.size(); ++k) {
+            const np::Shape& ob = obstacles[k];
+            lanes::Obstacle o{};
+            o.kind = static_cast<std::uint8_t>(ob.kind);
+            o.aligned = aligned[k] != 0;
+            std::copy(ob.pose.rot.m, ob.pose.rot.m + 9, o.rot);
+            o.pos[0] = ob.pose.pos.x, o.pos[1] = ob.pose.pos.y, o.pos[2] = ob.pose.pos.z;
+            o.half[0] = ob.half.x, o.half[1] = ob.half.y, o.half[2] = ob.half.z;
+            o.outer = box_outer[k], o.inner = box_inner[k];
+            lane_obstacles.push_back(o);
+        }
+        lane_candidates.resize(obstacles.size());
+        lane_store.resize(lanes::scratch_doubles(b.size()) + 8);
+        auto at = reinterpret_cast<std::uintptr_t>(lane_store.data());
+        lane_scratch = reinterpret_cast<double*>((at + 63) & ~std::uintptr_t{63});
+        lanes::Model& lm = lane_model;
+        lm.steps = lane_steps.data();
+        lm.bodies = lane_bodies.data();
+        lm.obstacles = lane_obstacles.data();
+        lm.obstacle_count = static_cast<std::uint32_t>(obstacles.size());
+        lm.olx = olx.data(), lm.oly = oly.data(), lm.olz = olz.data();
+        lm.ohx = ohx.data(), lm.ohy = ohy.data(), lm.ohz = ohz.data();
+        lm.pair_a = m.self_pairs.a.data(), lm.pair_b = m.self_pairs.b.data();
+        lm.world_planar = planar;
+        lm.ball = ball;
+        lm.obstacle_mode = linear ? 0 : (use_masks ? 1 : 2);
+        lm.context = this;
+        lm.obstacle_exact = &lane_obstacle_exact;
+        lm.pair_exact = &lane_pair_exact;
+        lm.candidates = &lane_candidates_of;
+        lm.obstacle_scan = &lane_obstacle_scan;
+        for (const Level& l : m.levels) {
+            bool level_ok = ok && l.body_begin <= l.body_end;
+            for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
+                level_ok = level_ok && m.self_pairs.a[k] >= l.body_begin && m.self_pairs.a[k] < l.body_end &&
+                           m.self_pairs.b[k] >= l.body_begin && m.self_pairs.b[k] < l.body_end;
+            for (std::uint32_t i = l.body_begin; i < l.body_end; ++i) level_ok = level_ok && b.frame[i] <= l.links;
+            lane_level_ok.push_back(level_ok);
+            std::uint32_t joints = 0;  // the coordinates of the links the level's bodies ride on
+            const std::size_t last_frame = l.body_begin < l.body_end ? b.frame[l.body_end - 1] : 0;
+            for (std::size_t j = 0; j < last_frame; ++j)
+                if (steps[j].coordinate >= 0) joints = std::max(joints, static_cast<std::uint32_t>(steps[j].coordinate) + 1);
+            lane_joints.push_back(joints);
+            first_hit_rate.push_back(0);
+        }
+        set_isa(default_simd());
+    }
+
+    bool set_isa(SimdIsa want) {
+        if (!simd_supported(want)) return false;
+        isa = want;
+        switch (want) {
+            case SimdIsa::Scalar: lane_first = nullptr; break;
+            case SimdIsa::Sse2: lane_first = &lanes::first_sse2; break;
+#ifdef QS_WIDE_LANES
+            case SimdIsa::Avx2: lane_first = &lanes::first_avx2; break;
+            case SimdIsa::Avx512: lane_first = &lanes::first_avx512; break;
+#endif
+            default: return false;
+        }
+        return true;
+    }
+
+    static np::Shape to_shape(const lanes::Shape& s) {
+        np::Shape o;
+        o.kind = static_cast<ShapeKind>(s.kind);
+        std::copy(s.rot, s.rot + 9, o.pose.rot.m);
+        o.pose.pos = {s.pos[0], s.pos[1], s.pos[2]};
+        o.half = {s.half[0], s.half[1], s.half[2]};
+        o.radius = s.radius;
+        o.a = {s.a[0], s.a[1], s.a[2]};
+        o.b = {s.b[0], s.b[1], s.b[2]};
+        return o;
+    }
+    // The lane path's way back to the scalar exact tests: the same functions collide_impl calls.
+    static bool lane_obstacle_exact(void* context, const lanes::Shape& s, std::uint32_t k) {
+        return static_cast<const Impl*>(context)->overlap(to_shape(s), k);
+    }
+    static bool lane_pair_exact(void*, const lanes::Shape& a, const lanes::Shape& b) {
+        return np::overlap(to_shape(a), to_shape(b));
+    }
+    static bool lane_obstacle_scan(void* context, const lanes::Shape& s, const double lo[3], const double hi[3]) {
+        Impl& im = *static_cast<Impl*>(context);
+        const np::Shape sh = to_shape(s);
+        const Aabb q{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+        return im.grid.any(q, im.grid_scratch, [&](std::uint32_t k) { return im.overlap(sh, k); });
+    }
+    static std::uint32_t lane_candidates_of(void* context, const double lo[3], const double hi[3], std::uint32_t* out) {
+        Impl& im = *static_cast<Impl*>(context);
+        const Aabb q{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
+        std::uint32_t n = 0;
+        const auto add = [&](std::uint32_t k) {
+            out[n++] = k;
+            return false;
+        };
+        if (im.use_masks) (void)im.masks.any(q, add);
+        else (void)im.grid.any(q, im.grid_scratch, add);
+        return n;
+    }
+
+    // Whether a fixed base's frame-0 ball clears every obstacle (cached per base position).
+    template <bool kPlanar>
+    bool fixed_base_ball_clear(const Model& m, std::size_t level_index) {
+        const Vec3 at = m.chain.base_pose.pos;
+        if (at.x != fixed_base_at.x || at.y != fixed_base_at.y || at.z != fixed_base_at.z) {
+            fixed_base_at = at;
+            std::fill(fixed_base_clear.begin(), fixed_base_clear.end(), std::int8_t{-1});
+        }
+        std::int8_t& known = fixed_base_clear[level_index];
+        if (known < 0) known = ball_clear<kPlanar>(at, reach[level_index][0]) ? 1 : 0;
+        return known == 1;
+    }
+
+    // The batch through the lane path.
+    std::int64_t first_lanes(const Model& m, std::size_t level_index, const double* q, std::size_t count,
+                             std::size_t stride, bool planar_batch) {
+        const Level& l = m.levels[level_index];
+        lanes::Query lq{};
+        lq.base = static_cast<std::uint8_t>(l.base);
+        lq.planar = planar_batch;
+        lq.body_begin = l.body_begin, lq.body_end = l.body_end;
+        lq.pair_begin = l.pair_begin, lq.pair_end = l.pair_end;
+        lq.joint_offset = static_cast<std::uint32_t>(joint_offset(l.base));
+        lq.joints = lane_joints[level_index];
+        lq.reach = reach[level_index].data();
+        lq.fixed_clear = -1;
+        if (ball && !obstacles.empty() && l.base == BaseMode::None)
+            lq.fixed_clear = (planar_batch ? fixed_base_ball_clear<true>(m, level_index)
+                                           : fixed_base_ball_clear<false>(m, level_index)) ? 1 : 0;
+        const Pose& t = m.chain.base_pose;
+        std::copy(t.rot.m, t.rot.m + 9, lane_model.base_rot);
+        lane_model.base_pos[0] = t.pos.x, lane_model.base_pos[1] = t.pos.y, lane_model.base_pos[2] = t.pos.z;
+        lq.configs = q;
+        lq.count = count;
+        lq.stride = stride;
+        lq.scratch = lane_scratch;
+        lq.candidates = lane_candidates.data();
+        return lane_first(lane_model, lq);
     }
 
     // The frame-0 reach test of a moving base, per level, is skipped while it rarely succeeds
@@ -345,13 +535,7 @@ struct NativeChecker::Impl {
         if (ball && !clear) {
             const Vec3 at = base_position(chain, level.base, q);
             if (level.base == BaseMode::None) {
-                if (at.x != fixed_base_at.x || at.y != fixed_base_at.y || at.z != fixed_base_at.z) {
-                    fixed_base_at = at;
-                    std::fill(fixed_base_clear.begin(), fixed_base_clear.end(), std::int8_t{-1});
-                }
-                std::int8_t& known = fixed_base_clear[level_index];
-                if (known < 0) known = ball_clear<kPlanar>(at, r[0]) ? 1 : 0;
-                clear = known == 1;
+                clear = fixed_base_ball_clear<kPlanar>(m, level_index);
             } else if (BallStats& st = ball_stats[level_index]; st.worth_trying()) {
                 clear = ball_clear<kPlanar>(at, r[0]);
                 st.record(clear);
@@ -431,11 +615,69 @@ std::int64_t NativeChecker::first_collision(std::size_t level, std::span<const d
     const std::size_t stride = l.stride;
     // A level without coordinates has exactly one configuration.
     const std::size_t count = stride ? configs.size() / stride : 1;
-    const std::int64_t hit = impl_->planar_path(*model_, level)
-                                 ? impl_->first<true>(*model_, level, configs.data(), count, stride)
-                                 : impl_->first<false>(*model_, level, configs.data(), count, stride);
+    const bool planar = impl_->planar_path(*model_, level);
+    const auto scalar = [&](std::size_t from, std::size_t n) {
+        return planar ? impl_->first<true>(*model_, level, configs.data() + from * stride, n, stride)
+                      : impl_->first<false>(*model_, level, configs.data() + from * stride, n, stride);
+    };
+    std::int64_t hit = -1;
+    if (count >= 2 && impl_->lane_first && impl_->lane_level_ok[level]) {
+        std::int32_t& rate = impl_->first_hit_rate[level];
+        std::size_t from = 0;
+        if (rate > 2048) {
+            hit = scalar(0, 1);
+            from = 1;
+        }
+        if (hit < 0) {
+            const std::int64_t h = count - from >= 2 ? impl_->first_lanes(*model_, level, configs.data() + from * stride,
+                                                                          count - from, stride, planar)
+                                                     : scalar(from, count - from);
+            hit = h < 0 ? -1 : h + static_cast<std::int64_t>(from);
+        }
+        rate += ((hit == 0 ? 4096 : 0) - rate) / 16;
+    } else {
+        hit = scalar(0, count);
+    }
     checks_ += hit < 0 ? count : static_cast<std::size_t>(hit) + 1;
     return hit;
+}
+
+bool NativeChecker::set_simd(SimdIsa isa) { return impl_->set_isa(isa); }
+SimdIsa NativeChecker::simd() const { return impl_->isa; }
+
+bool simd_supported(SimdIsa isa) {
+    switch (isa) {
+        case SimdIsa::Scalar:
+        case SimdIsa::Sse2: return true;
+#ifdef QS_WIDE_LANES
+        case SimdIsa::Avx2: return __builtin_cpu_supports("avx2");
+        case SimdIsa::Avx512: return __builtin_cpu_supports("avx512f");
+#endif
+        default: return false;
+    }
+}
+
+const char* simd_name(SimdIsa isa) {
+    switch (isa) {
+        case SimdIsa::Scalar: return "scalar";
+        case SimdIsa::Sse2: return "sse2";
+        case SimdIsa::Avx2: return "avx2";
+        case SimdIsa::Avx512: return "avx512";
+    }
+    return "?";
+}
+
+SimdIsa default_simd() {
+    static const SimdIsa chosen = [] {
+        SimdIsa best = SimdIsa::Sse2;
+        for (SimdIsa i : {SimdIsa::Avx2, SimdIsa::Avx512})
+            if (simd_supported(i)) best = i;
+        if (const char* want = std::getenv("QS_SIMD"))
+            for (SimdIsa i : {SimdIsa::Scalar, SimdIsa::Sse2, SimdIsa::Avx2, SimdIsa::Avx512})
+                if (std::strcmp(want, simd_name(i)) == 0 && simd_supported(i)) return i;
+        return best;
+    }();
+    return chosen;
 }
 
 std::optional<Contact> NativeChecker::find_contact(std::size_t level, const double* q) {

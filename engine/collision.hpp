@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 
+#include "engine/collision_lanes.hpp"
 #include "engine/model.hpp"
 
 namespace qs {
@@ -24,8 +25,17 @@ struct Contact {
 // "disk" in a plane world and "sphere" in space, as the .qs file calls them.
 [[nodiscard]] std::string describe(const Model& model, const Contact& contact);
 
+// Whether this CPU can run the lane path for `isa` (Scalar and Sse2: always, on x86-64).
+[[nodiscard]] bool simd_supported(SimdIsa isa);
+// The widest supported one, unless the environment variable QS_SIMD names another
+// (scalar, sse2, avx2, avx512; one the CPU lacks falls back to the widest supported).
+[[nodiscard]] SimdIsa default_simd();
+[[nodiscard]] const char* simd_name(SimdIsa isa);
+
 class NativeChecker {
 public:
+    // Batches of two or more configurations go through the lane path of default_simd(): the
+    // same verdicts as the scalar path, several configurations per instruction.
     explicit NativeChecker(const Model& model);
     ~NativeChecker();
     NativeChecker(NativeChecker&&) noexcept;
@@ -39,6 +49,11 @@ public:
     }
     // The first contact found, for diagnostics (slow path, not for planning).
     [[nodiscard]] std::optional<Contact> find_contact(std::size_t level, const double* q);
+
+    // The lane path's instruction set (Scalar: every configuration on its own); false, and no
+    // change, when the CPU lacks it. Tests force each one in turn.
+    bool set_simd(SimdIsa isa);
+    [[nodiscard]] SimdIsa simd() const;
 
     // Configurations checked so far.
     [[nodiscard]] std::uint64_t checks() const { return checks_; }

@@ -17,6 +17,7 @@ target_link_libraries(qs_test_support PUBLIC qs_engine)
 # Kinematics and collision (col): unit tests and the native-vs-FCL differential test.
 qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_engine qs_test_support LABEL unit)
 qs_test(test_collision SOURCES test_collision.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
+qs_test(test_simd SOURCES test_simd.cpp LIBS qs_engine qs_dsl qs_test_support LABEL unit)
 qs_test(test_differential SOURCES test_differential.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
 
 qs_test(test_nearest SOURCES test_nearest.cpp LIBS qs_engine LABEL unit)

@@ -1,0 +1,102 @@
+#pragma once
+// The native checker's lane path: W configurations of one first_collision batch in the W lanes
+// of a SIMD register, in double precision, with the scalar path's operations in the scalar path's
+// order (no FMA: -ffp-contract=off), so that each lane computes the scalar path's bits and hence
+// its verdicts. What the lanes do not decide (the exact tests past their cheap accept and reject
+// shortcuts) goes back to the scalar narrow phase, one lane at a time, through the callbacks.
+//
+// One body of code (collision_lanes_impl.hpp) is compiled three times: SSE2 (2 lanes, the
+// default build's instruction set), AVX2 (4) and AVX-512 (8) in their own translation units,
+// which are entered only after a run-time CPU check (collision.cpp). The structures here are
+// plain data with raw pointers so that those translation units instantiate no shared inline or
+// template code (a copy of which, built with AVX, the linker could pick for the whole program).
+#include <cstddef>
+#include <cstdint>
+
+namespace qs {
+
+enum class SimdIsa : std::uint8_t { Scalar, Sse2, Avx2, Avx512 };
+
+namespace lanes {
+
+struct Step {  // LinkStep in plain form
+    double next_rot[9], next_pos[3];
+    bool next_rotates;
+    std::int8_t next_sparsity, axis;  // axis: 0..2 or -1 (general axes take the scalar path)
+    double sign;
+    std::int16_t coordinate;
+};
+
+struct Body {
+    std::uint16_t frame;
+    std::uint8_t kind;  // ShapeKind
+    std::int8_t sparse_a, sparse_b;
+    double local_rot[9], local_pos[3];  // boxes
+    double half[3], radius;
+    double a[3], b[3];  // capsule ends / sphere centre in the link frame
+};
+
+struct Obstacle {
+    std::uint8_t kind;  // ShapeKind
+    bool aligned;       // a box whose rotation is the identity
+    double rot[9], pos[3], half[3];
+    double outer, inner;  // np::box_outer_radius, box_inner_radius (boxes)
+};
+
+// A body of one lane, handed back to the scalar narrow phase.
+struct Shape {
+    std::uint8_t kind;
+    double rot[9], pos[3];  // boxes
+    double half[3], radius;
+    double a[3], b[3];
+};
+
+struct Model {
+    const Step* steps;
+    const Body* bodies;
+    const Obstacle* obstacles;
+    std::uint32_t obstacle_count;
+    const double *olx, *oly, *olz, *ohx, *ohy, *ohz;  // obstacle boxes, SoA
+    const std::uint32_t *pair_a, *pair_b;
+    double base_rot[9], base_pos[3];  // a fixed base's pose (read per call: callers may move it)
+    bool world_planar;   // NativeChecker::Impl::planar
+    bool ball;           // few enough obstacles for the reach-ball test
+    // How a body's obstacles are found: 0 every obstacle is tested in the lanes (few of them);
+    // 1 the candidates of the lanes' union box, tested in the lanes; 2 per lane, by the scalar
+    // broad and narrow phase (many obstacles: the union box of distant lanes holds too many).
+    std::uint8_t obstacle_mode;
+    void* context;  // the NativeChecker::Impl, for the callbacks
+    // The scalar exact tests (collision.cpp), the same functions the scalar path calls.
+    bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k);
+    bool (*pair_exact)(void* context, const Shape& a, const Shape& b);
+    // Obstacles whose box may overlap [lo, hi] (a superset of those that do), into out.
+    std::uint32_t (*candidates)(void* context, const double lo[3], const double hi[3], std::uint32_t* out);
+    // Whether the shape, bounded by [lo, hi], hits an obstacle (NativeChecker::Impl::hit_obstacle).
+    bool (*obstacle_scan)(void* context, const Shape& s, const double lo[3], const double hi[3]);
+};
+
+struct Query {
+    std::uint8_t base;  // BaseMode
+    bool planar;        // the planar path (NativeChecker::Impl::planar_path)
+    std::uint32_t body_begin, body_end, pair_begin, pair_end;
+    std::uint32_t joint_offset;
+    std::uint32_t joints;  // joint coordinates that the level's bodies depend on
+    const double* reach;  // per frame of the level
+    int fixed_clear;      // fixed base: whether its frame-0 ball is clear (0, 1); else -1
+    const double* configs;
+    std::size_t count, stride;
+    double* scratch;            // kScratchDoubles(bodies) doubles, 64-byte aligned
+    std::uint32_t* candidates;  // obstacle_count entries
+};
+
+inline constexpr std::size_t kMaxLanes = 8;
+inline constexpr std::size_t kPerBody = 24;  // lane vectors per body in the scratch
+[[nodiscard]] constexpr std::size_t scratch_doubles(std::size_t bodies) { return bodies * kPerBody * kMaxLanes; }
+
+// Index of the first colliding configuration, or -1 (NativeChecker::first_collision).
+std::int64_t first_sse2(const Model& m, const Query& q);
+std::int64_t first_avx2(const Model& m, const Query& q);
+std::int64_t first_avx512(const Model& m, const Query& q);
+
+}  // namespace lanes
+}  // namespace qs

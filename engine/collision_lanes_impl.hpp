@@ -1,0 +1,566 @@
+// The lane path's body (see collision_lanes.hpp), included once per instruction set by
+// collision_lanes_{sse2,avx2,avx512}.cpp with QS_LANES (lanes per register) and QS_LANES_ENTRY
+// (the entry point's name) defined. Everything lives in an anonymous namespace: each of those
+// translation units keeps its own copy, built for its own instruction set, and shares no code.
+//
+// Each function mirrors a scalar one (named in its comment) operation by operation, in the same
+// order and with the same constants, so that every lane holds the bits the scalar path computes
+// for that configuration: the verdicts are equal by construction, not by tolerance.
+#include <cmath>
+#include <cstring>
+
+#include "engine/collision_lanes.hpp"
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
+namespace qs::lanes {
+namespace {
+
+constexpr int W = QS_LANES;
+static_assert(W >= 2 && W <= static_cast<int>(kMaxLanes));
+typedef double vd __attribute__((vector_size(W * 8)));
+typedef long long vi __attribute__((vector_size(W * 8)));
+typedef double vd_alias __attribute__((vector_size(W * 8), may_alias));
+using Bits = unsigned;
+constexpr Bits kAllLanes = (1u << W) - 1;
+
+constexpr std::uint8_t kBox = 0, kSphere = 1, kCapsule = 2;  // ShapeKind
+constexpr std::uint8_t kNone = 0, kR2 = 1, kSE2 = 2, kR3 = 3, kSE3 = 4;  // BaseMode
+constexpr double kSlack = 1 + 1e-12;  // np::kSlack
+
+[[gnu::always_inline]] inline vd splat(double x) {
+    vd r = {};
+    for (int l = 0; l < W; ++l) r[l] = x;
+    return r;
+}
+[[gnu::always_inline]] inline vi splat_i(long long x) {
+    vi r = {};
+    for (int l = 0; l < W; ++l) r[l] = x;
+    return r;
+}
+[[gnu::always_inline]] inline vi lt(vd a, vd b) { return (vi)(a < b); }
+[[gnu::always_inline]] inline vi le(vd a, vd b) { return (vi)(a <= b); }
+[[gnu::always_inline]] inline vi gt(vd a, vd b) { return (vi)(a > b); }
+[[gnu::always_inline]] inline vi ge(vd a, vd b) { return (vi)(a >= b); }
+// m ? a : b per lane (m all ones or all zeros).
+[[gnu::always_inline]] inline vd sel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)); }
+// std::min(a, b) is (b < a) ? b : a; std::max(a, b) is (a < b) ? b : a: NaNs and signed zeros
+// pass as they do there.
+[[gnu::always_inline]] inline vd vmin(vd a, vd b) { return sel(lt(b, a), b, a); }
+[[gnu::always_inline]] inline vd vmax(vd a, vd b) { return sel(lt(a, b), b, a); }
+[[gnu::always_inline]] inline vd vfabs(vd a) { return (vd)((vi)a & splat_i(0x7fffffffffffffffLL)); }
+
+[[gnu::always_inline]] inline Bits bits(vi m) {
+#if defined(__AVX512F__) && QS_LANES == 8
+    return static_cast<Bits>(_mm512_test_epi64_mask((__m512i)m, (__m512i)m));
+#elif defined(__AVX__) && QS_LANES == 4
+    return static_cast<Bits>(_mm256_movemask_pd((__m256d)m));
+#elif defined(__SSE2__) && QS_LANES == 2
+    return static_cast<Bits>(_mm_movemask_pd((__m128d)m));
+#else
+    Bits b = 0;
+    for (int l = 0; l < W; ++l) b |= static_cast<Bits>(m[l] != 0) << l;
+    return b;
+#endif
+}
+[[gnu::always_inline]] inline Bits below(int lane) { return (1u << lane) - 1; }
+
+struct V3 {
+    vd x, y, z;
+};
+
+// sin_cos (kinematics.hpp) in every lane; lanes outside [-4 pi, 4 pi] take std::sin and
+// std::cos as the scalar function does.
+[[gnu::always_inline]] inline void sin_cos(vd angle, vd& s, vd& c) {
+    constexpr double kLimit = 4 * 3.141592653589793;
+    constexpr double kTwoOverPi = 0.63661977236758134308;
+    constexpr double kHalfPiHi = 1.57079632673412561417;
+    constexpr double kHalfPiLo = 6.07710050650619224932e-11;
+    constexpr double kRound = 6755399441055744.0;
+    const vd t = angle * splat(kTwoOverPi) + splat(kRound);
+    const vd k = t - splat(kRound);
+    const vd r = (angle - k * splat(kHalfPiHi)) - k * splat(kHalfPiLo);
+    const vd r2 = r * r;
+    const vd sr = r + r * r2 * (splat(-1.0 / 6) + r2 * (splat(1.0 / 120) + r2 * (splat(-1.0 / 5040) + r2 * (splat(1.0 / 362880) +
+                  r2 * (splat(-1.0 / 39916800) + r2 * (splat(1.0 / 6227020800) + r2 * splat(-1.0 / 1307674368000)))))));
+    const vd cr = splat(1) + r2 * (splat(-0.5) + r2 * (splat(1.0 / 24) + r2 * (splat(-1.0 / 720) + r2 * (splat(1.0 / 40320) +
+                  r2 * (splat(-1.0 / 3628800) + r2 * (splat(1.0 / 479001600) + r2 * (splat(-1.0 / 87178291200) +
+                  r2 * splat(1.0 / 20922789888000))))))));
+    // t = 1.5 * 2^52 + k with k an integer, |k| <= 8: its low mantissa bits are k's two's
+    // complement bits, so they give static_cast<int>(k) & 3.
+    const vi quadrant = (vi)t & splat_i(3);
+    const vi odd = (vi)((quadrant & splat_i(1)) != splat_i(0));
+    const vi upper = (vi)((quadrant & splat_i(2)) != splat_i(0));
+    const vi flip_c = (vi)(quadrant == splat_i(1)) | (vi)(quadrant == splat_i(2));
+    const vd a = sel(odd, cr, sr), b = sel(odd, sr, cr);
+    s = sel(upper, -a, a);
+    c = sel(flip_c, -b, b);
+    const Bits in = bits(ge(angle, splat(-kLimit)) & le(angle, splat(kLimit)));
+    if (in != kAllLanes) [[unlikely]] {
+        for (int l = 0; l < W; ++l)
+            if (!(in >> l & 1)) {
+                s[l] = std::sin(angle[l]);
+                c[l] = std::cos(angle[l]);
+            }
+    }
+}
+
+// rotate_sparse (kinematics.hpp) of a constant vector v by the rotation r (row major), plus p.
+[[gnu::always_inline]] inline V3 rotate_sparse_add(const vd* r, const double* v, std::int8_t kind, const vd* p) {
+    V3 o;
+    switch (kind) {
+        case 0: {
+            const vd x = splat(v[0]);
+            o = {r[0] * x, r[3] * x, r[6] * x};
+            break;
+        }
+        case 1: {
+            const vd y = splat(v[1]);
+            o = {r[1] * y, r[4] * y, r[7] * y};
+            break;
+        }
+        case 2: {
+            const vd z = splat(v[2]);
+            o = {r[2] * z, r[5] * z, r[8] * z};
+            break;
+        }
+        case 3: o = {splat(0), splat(0), splat(0)}; break;
+        default: {
+            const vd x = splat(v[0]), y = splat(v[1]), z = splat(v[2]);
+            o = {r[0] * x + r[1] * y + r[2] * z, r[3] * x + r[4] * y + r[5] * z, r[6] * x + r[7] * y + r[8] * z};
+            break;
+        }
+    }
+    return {o.x + p[0], o.y + p[1], o.z + p[2]};
+}
+
+// out = a * b for a constant b (Mat3 operator*).
+[[gnu::always_inline]] inline void mat_mul_const(const vd* a, const double* b, vd* out) {
+    vd c[9];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            c[3 * i + j] = a[3 * i] * splat(b[j]) + a[3 * i + 1] * splat(b[3 + j]) + a[3 * i + 2] * splat(b[6 + j]);
+    for (int i = 0; i < 9; ++i) out[i] = c[i];
+}
+
+struct Frame3 {
+    vd r[9], p[3];
+};
+struct Frame2 {
+    vd m0, m1, m3, m4, x, y;
+};
+
+// detail::rotate_columns<K> in place.
+template <int K>
+[[gnu::always_inline]] inline void rotate_columns(vd* m, vd angle) {
+    constexpr int u = (K + 1) % 3, v = (K + 2) % 3;
+    vd s, c;
+    sin_cos(angle, s, c);
+    for (int i = 0; i < 3; ++i) {
+        const vd a = m[3 * i + u], b = m[3 * i + v];
+        m[3 * i + u] = c * a + s * b;
+        m[3 * i + v] = c * b - s * a;
+    }
+}
+
+// next_frame (kinematics.hpp), in place.
+[[gnu::always_inline]] inline void next_frame(const Step& st, Frame3& f, const vd* joints) {
+    const V3 p = rotate_sparse_add(f.r, st.next_pos, st.next_sparsity, f.p);
+    f.p[0] = p.x, f.p[1] = p.y, f.p[2] = p.z;
+    if (st.next_rotates) mat_mul_const(f.r, st.next_rot, f.r);
+    if (st.axis < 0) return;
+    const vd angle = splat(st.sign) * joints[st.coordinate];
+    switch (st.axis) {
+        case 0: rotate_columns<0>(f.r, angle); break;
+        case 1: rotate_columns<1>(f.r, angle); break;
+        default: rotate_columns<2>(f.r, angle); break;
+    }
+}
+
+// NativeChecker::Impl::place2.
+[[gnu::always_inline]] inline void place2(const Frame2& f, const double* v, std::int8_t kind, vd& x, vd& y) {
+    switch (kind) {
+        case 0: x = f.m0 * splat(v[0]) + f.x, y = f.m3 * splat(v[0]) + f.y; break;
+        case 1: x = f.m1 * splat(v[1]) + f.x, y = f.m4 * splat(v[1]) + f.y; break;
+        case 2:
+        case 3: x = f.x, y = f.y; break;
+        default:
+            x = (f.m0 * splat(v[0]) + f.m1 * splat(v[1])) + f.x, y = (f.m3 * splat(v[0]) + f.m4 * splat(v[1])) + f.y;
+            break;
+    }
+}
+
+// NativeChecker::Impl::next_frame2, in place.
+[[gnu::always_inline]] inline void next_frame2(const Step& st, Frame2& f, const vd* joints) {
+    vd x, y;
+    place2(f, st.next_pos, st.next_sparsity, x, y);
+    f.x = x, f.y = y;
+    if (st.next_rotates) {
+        const double* b = st.next_rot;
+        const vd m0 = f.m0 * splat(b[0]) + f.m1 * splat(b[3]);
+        const vd m1 = f.m0 * splat(b[1]) + f.m1 * splat(b[4]);
+        const vd m3 = f.m3 * splat(b[0]) + f.m4 * splat(b[3]);
+        const vd m4 = f.m3 * splat(b[1]) + f.m4 * splat(b[4]);
+        f.m0 = m0, f.m1 = m1, f.m3 = m3, f.m4 = m4;
+    }
+    if (st.axis < 0) return;
+    vd sn, cs;
+    sin_cos(splat(st.sign) * joints[st.coordinate], sn, cs);
+    const vd a0 = f.m0, b0 = f.m1, a1 = f.m3, b1 = f.m4;
+    f.m0 = cs * a0 + sn * b0;
+    f.m1 = cs * b0 - sn * a0;
+    f.m3 = cs * a1 + sn * b1;
+    f.m4 = cs * b1 - sn * a1;
+}
+
+// NativeChecker::Impl::ball_clear: the lanes whose ball (c, r) misses every obstacle box.
+template <bool kPlanar>
+[[gnu::always_inline]] inline Bits ball_clear(const Model& m, vd cx, vd cy, vd cz, double r) {
+    if (r < 0) return kAllLanes;
+    const vd rr = splat(r) + splat(1e-9) * (vfabs(cx) + vfabs(cy) + vfabs(cz));
+    const vd r2 = rr * rr;
+    vi hit = splat_i(0);
+    const vd zero = splat(0.0);
+    for (std::uint32_t k = 0; k < m.obstacle_count; ++k) {
+        const vd dx = vmax(vmax(splat(m.olx[k]) - cx, cx - splat(m.ohx[k])), zero);
+        const vd dy = vmax(vmax(splat(m.oly[k]) - cy, cy - splat(m.ohy[k])), zero);
+        if constexpr (kPlanar) {
+            hit |= le(dx * dx + dy * dy, r2);
+        } else {
+            const vd dz = vmax(vmax(splat(m.olz[k]) - cz, cz - splat(m.ohz[k])), zero);
+            hit |= le(dx * dx + dy * dy + dz * dz, r2);
+        }
+    }
+    return ~bits(hit) & kAllLanes;
+}
+
+// A body's lane vectors in the scratch: a (3), b (3), box lo (3), hi (3), box pose rot (9), pos (3).
+enum : int { kA = 0, kB = 3, kLo = 6, kHi = 9, kRot = 12, kPos = 21 };
+
+// The bounds (collision.cpp) of a placed sphere or capsule.
+[[gnu::always_inline]] inline void round_bounds(vd_alias* s, double radius) {
+    const vd r = splat(radius);
+    for (int a = 0; a < 3; ++a) {
+        s[kLo + a] = vmin(s[kA + a], s[kB + a]) - r;
+        s[kHi + a] = vmax(s[kA + a], s[kB + a]) + r;
+    }
+}
+
+// NativeChecker::Impl::place_body2.
+[[gnu::always_inline]] inline void place_body2(const Body& b, const Frame2& f, vd_alias* s) {
+    vd ax, ay;
+    place2(f, b.a, b.sparse_a, ax, ay);
+    s[kA] = ax, s[kA + 1] = ay, s[kA + 2] = splat(0);
+    if (b.kind == kCapsule) {
+        vd bx, by;
+        place2(f, b.b, b.sparse_b, bx, by);
+        s[kB] = bx, s[kB + 1] = by, s[kB + 2] = splat(0);
+    } else {
+        s[kB] = ax, s[kB + 1] = ay, s[kB + 2] = splat(0);
+    }
+    round_bounds(s, b.radius);
+}
+
+// NativeChecker::Impl::place_body.
+[[gnu::always_inline]] inline void place_body(const Body& b, const Frame3& f, vd_alias* s) {
+    if (b.kind == kBox) {
+        vd rot[9];
+        mat_mul_const(f.r, b.local_rot, rot);
+        for (int i = 0; i < 9; ++i) s[kRot + i] = rot[i];
+        const vd x = splat(b.local_pos[0]), y = splat(b.local_pos[1]), z = splat(b.local_pos[2]);
+        const vd p[3] = {f.r[0] * x + f.r[1] * y + f.r[2] * z, f.r[3] * x + f.r[4] * y + f.r[5] * z,
+                         f.r[6] * x + f.r[7] * y + f.r[8] * z};
+        const vd hx = splat(b.half[0]), hy = splat(b.half[1]), hz = splat(b.half[2]);
+        for (int a = 0; a < 3; ++a) {
+            const vd pos = p[a] + f.p[a];
+            s[kPos + a] = pos;
+            const vd e = vfabs(rot[3 * a]) * hx + vfabs(rot[3 * a + 1]) * hy + vfabs(rot[3 * a + 2]) * hz;
+            s[kLo + a] = pos - e;
+            s[kHi + a] = pos + e;
+        }
+        return;
+    }
+    const V3 a = rotate_sparse_add(f.r, b.a, b.sparse_a, f.p);
+    s[kA] = a.x, s[kA + 1] = a.y, s[kA + 2] = a.z;
+    if (b.kind == kCapsule) {
+        const V3 e = rotate_sparse_add(f.r, b.b, b.sparse_b, f.p);
+        s[kB] = e.x, s[kB + 1] = e.y, s[kB + 2] = e.z;
+    } else {
+        s[kB] = a.x, s[kB + 1] = a.y, s[kB + 2] = a.z;
+    }
+    round_bounds(s, b.radius);
+}
+
+// One lane of a placed body, for the scalar narrow phase.
+inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
+    Shape o;
+    o.kind = b.kind;
+    for (int i = 0; i < 9; ++i) o.rot[i] = s[kRot + i][l];
+    for (int a = 0; a < 3; ++a) {
+        o.pos[a] = s[kPos + a][l];
+        o.a[a] = s[kA + a][l];
+        o.b[a] = s[kB + a][l];
+        o.half[a] = b.half[a];
+    }
+    o.radius = b.radius;
+    return o;
+}
+
+// The lanes in `lanes` where body b (placed in s) overlaps obstacle k, as the scalar overlap()
+// decides: the cheap shortcuts of its first test in the lanes, the rest per lane in the scalar
+// function itself. Only the lowest hit matters to the caller; lanes above a hit are not tested.
+template <bool kPlanar>
+inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, Bits lanes) {
+    const Obstacle& o = m.obstacles[k];
+    Bits yes = 0, maybe = lanes;
+    if (b.kind != kBox && o.kind == kBox) {
+        const double limit = b.radius;
+        if constexpr (kPlanar) {
+            // np::segment_box_within_planar up to its piecewise minimisation.
+            const vd px = splat(o.pos[0]), py = splat(o.pos[1]);
+            const vd ax = s[kA] - px, ay = s[kA + 1] - py, bx = s[kB] - px, by = s[kB + 1] - py;
+            vd pax = ax, pay = ay, pbx = bx, pby = by;
+            if (!o.aligned) {
+                const vd m0 = splat(o.rot[0]), m1 = splat(o.rot[1]), m3 = splat(o.rot[3]), m4 = splat(o.rot[4]);
+                pax = m0 * ax + m3 * ay, pay = m1 * ax + m4 * ay;
+                pbx = m0 * bx + m3 * by, pby = m1 * bx + m4 * by;
+            }
+            const double gxs = (o.half[0] + limit) * kSlack, gys = (o.half[1] + limit) * kSlack;
+            const vd gx = splat(gxs), gy = splat(gys), ngx = splat(-gxs), ngy = splat(-gys);
+            const vi apart = gt(vmin(pax, pbx), gx) | lt(vmax(pax, pbx), ngx) | gt(vmin(pay, pby), gy) |
+                             lt(vmax(pay, pby), ngy);
+            const vd l2 = splat(limit * limit);
+            const auto out = [](vd v, double hv) {
+                const vd h = splat(hv), nh = splat(-hv);
+                const vd e = sel(lt(v, nh), v + h, sel(gt(v, h), v - h, splat(0.0)));
+                return e * e;
+            };
+            const vi touch = le(out(pax, o.half[0]) + out(pay, o.half[1]), l2) |
+                             le(out(pbx, o.half[0]) + out(pby, o.half[1]), l2);
+            const Bits no = bits(apart) & lanes;
+            yes = bits(touch) & lanes & ~no;
+            maybe = lanes & ~no & ~yes;
+        } else if (!m.world_planar) {
+            // np::segment_box_within_radii's sphere shortcuts: point_segment_sq(box centre, a, b).
+            const vd dx = s[kB] - s[kA], dy = s[kB + 1] - s[kA + 1], dz = s[kB + 2] - s[kA + 2];
+            const vd wx = splat(o.pos[0]) - s[kA], wy = splat(o.pos[1]) - s[kA + 1], wz = splat(o.pos[2]) - s[kA + 2];
+            const vd dd = dx * dx + dy * dy + dz * dz;
+            const vd t0 = (wx * dx + wy * dy + wz * dz) / dd;
+            const vd t1 = sel(lt(t0, splat(0.0)), splat(0.0), sel(gt(t0, splat(1.0)), splat(1.0), t0));
+            const vd t = sel(gt(dd, splat(0.0)), t1, splat(0.0));
+            const vd ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
+            const vd c2 = ex * ex + ey * ey + ez * ez;
+            const double outer = (limit + o.outer) * kSlack;
+            const double inner = (limit + o.inner) / kSlack;
+            const Bits no = bits(gt(c2, splat(outer * outer))) & lanes;
+            yes = bits(le(c2, splat(inner * inner))) & lanes & ~no;
+            maybe = lanes & ~no & ~yes;
+        }
+    }
+    // Lanes above the lowest certain hit do not matter.
+    if (yes) maybe &= below(__builtin_ctz(yes));
+    for (; maybe; maybe &= maybe - 1) {
+        const int l = __builtin_ctz(maybe);
+        if (m.obstacle_exact(m.context, lane_shape(b, s, l), k)) {
+            yes |= 1u << l;
+            break;  // the lanes above it do not matter
+        }
+    }
+    return yes;
+}
+
+// Obstacle k against the lanes of body b still in `lanes`; drops the lanes above a hit.
+template <bool kPlanar>
+[[gnu::always_inline]] inline void test_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k,
+                                                 Bits& lanes) {
+    const vi over = le(splat(m.olx[k]), s[kHi]) & le(s[kLo], splat(m.ohx[k])) & le(splat(m.oly[k]), s[kHi + 1]) &
+                    le(s[kLo + 1], splat(m.ohy[k])) & le(splat(m.olz[k]), s[kHi + 2]) & le(s[kLo + 2], splat(m.ohz[k]));
+    const Bits cand = bits(over) & lanes;
+    if (!cand) return;
+    const Bits yes = exact_obstacle<kPlanar>(m, b, s, k, cand);
+    if (yes) lanes &= below(__builtin_ctz(yes));
+}
+
+// Lowest lane (of `lanes`) where body b hits an obstacle, or W.
+template <bool kPlanar>
+inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes) {
+    if (m.obstacle_mode == 2) {
+        for (Bits r = lanes; r; r &= r - 1) {
+            const int l = __builtin_ctz(r);
+            const double lo[3] = {s[kLo][l], s[kLo + 1][l], s[kLo + 2][l]};
+            const double hi[3] = {s[kHi][l], s[kHi + 1][l], s[kHi + 2][l]};
+            if (m.obstacle_scan(m.context, lane_shape(b, s, l), lo, hi)) return l;
+        }
+        return W;
+    }
+    const Bits start = lanes;
+    if (m.obstacle_mode == 0) {
+        for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes);
+    } else {
+        // The candidates of the lanes' union box.
+        double lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = INFINITY, hi[a] = -INFINITY;
+            for (Bits r = lanes; r; r &= r - 1) {
+                const int l = __builtin_ctz(r);
+                lo[a] = s[kLo + a][l] < lo[a] ? s[kLo + a][l] : lo[a];
+                hi[a] = s[kHi + a][l] > hi[a] ? s[kHi + a][l] : hi[a];
+            }
+        }
+        const std::uint32_t n = m.candidates(m.context, lo, hi, q.candidates);
+        for (std::uint32_t j = 0; j < n && lanes; ++j) test_obstacle<kPlanar>(m, b, s, q.candidates[j], lanes);
+    }
+    return lanes == start ? W : __builtin_ctz(start & ~lanes);
+}
+
+template <bool kPlanar>
+inline int block(const Model& m, const Query& q, std::size_t c0) {
+    const std::size_t valid = q.count - c0 < static_cast<std::size_t>(W) ? q.count - c0 : W;
+    const double* base = q.configs + c0 * q.stride;
+    const std::size_t stride = q.stride;
+    const bool full = valid == static_cast<std::size_t>(W);
+    const auto load = [&](std::size_t j) {
+        vd v = {};
+        if (full) {
+            for (int l = 0; l < W; ++l) v[l] = base[static_cast<std::size_t>(l) * stride + j];
+        } else {  // the last lanes repeat the last configuration
+            for (int l = 0; l < W; ++l)
+                v[l] = base[(static_cast<std::size_t>(l) < valid ? static_cast<std::size_t>(l) : valid - 1) * stride + j];
+        }
+        return v;
+    };
+    Bits alive = below(static_cast<int>(valid));
+    int first_hit = W;
+    const auto record = [&](int lane) {
+        first_hit = lane;
+        alive &= below(lane);
+    };
+    const bool has_pairs = q.pair_begin < q.pair_end;
+    Bits clear0 = 0;  // lanes whose every body is known clear of every obstacle
+    vd q0 = {}, q1 = {}, q2 = {};
+    if (q.base != kNone) q0 = load(0), q1 = load(1);
+    if (q.base == kSE2 || q.base == kR3 || q.base == kSE3) q2 = load(2);
+    if (m.obstacle_count == 0) {
+        clear0 = kAllLanes;
+    } else if (m.ball) {
+        if (q.base == kNone) clear0 = q.fixed_clear == 1 ? kAllLanes : 0;
+        else if (q.base == kR2 || q.base == kSE2) clear0 = ball_clear<kPlanar>(m, q0, q1, splat(0), q.reach[0]);
+        else clear0 = ball_clear<kPlanar>(m, q0, q1, q2, q.reach[0]);
+    }
+    if (!has_pairs) {
+        alive &= ~clear0;
+        if (!alive) return -1;
+    }
+    // Joint coordinates, loaded as the chain reaches them.
+    vd joints[64];
+    for (std::uint32_t j = 0; j < q.joints; ++j) joints[j] = load(q.joint_offset + j);
+
+    Frame3 f3;
+    Frame2 f2;
+    if constexpr (kPlanar) {
+        switch (q.base) {
+            case kR2: f2 = {splat(1), splat(0), splat(0), splat(1), q0, q1}; break;
+            case kSE2: {
+                vd sn, cs;
+                sin_cos(q2, sn, cs);
+                f2 = {cs, -sn, sn, cs, q0, q1};
+                break;
+            }
+            default:
+                f2 = {splat(m.base_rot[0]), splat(m.base_rot[1]), splat(m.base_rot[3]), splat(m.base_rot[4]),
+                      splat(m.base_pos[0]), splat(m.base_pos[1])};
+                break;
+        }
+    } else {
+        // base_frame (kinematics.cpp).
+        const vd zero = splat(0), one = splat(1);
+        for (int i = 0; i < 9; ++i) f3.r[i] = (i % 4 == 0) ? one : zero;
+        switch (q.base) {
+            case kNone:
+                for (int i = 0; i < 9; ++i) f3.r[i] = splat(m.base_rot[i]);
+                for (int a = 0; a < 3; ++a) f3.p[a] = splat(m.base_pos[a]);
+                break;
+            case kR2: f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = zero; break;
+            case kSE2: {
+                f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = zero;
+                vd s, c;
+                sin_cos(q2, s, c);
+                f3.r[0] = c, f3.r[1] = -s, f3.r[3] = s, f3.r[4] = c;
+                break;
+            }
+            case kR3: f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = q2; break;
+            default: {
+                f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = q2;
+                vd x = load(3), y = load(4), z = load(5), w = load(6);
+                vd n = x * x + y * y + z * z + w * w;
+                for (int l = 0; l < W; ++l) n[l] = std::sqrt(n[l]);
+                const vi pos = gt(n, zero);
+                x = sel(pos, x / n, zero), y = sel(pos, y / n, zero), z = sel(pos, z / n, zero), w = sel(pos, w / n, one);
+                const vd xx = x * x, yy = y * y, zz = z * z;
+                const vd xy = x * y, xz = x * z, yz = y * z;
+                const vd wx = w * x, wy = w * y, wz = w * z;
+                const vd two = splat(2);
+                f3.r[0] = one - two * (yy + zz), f3.r[1] = two * (xy - wz), f3.r[2] = two * (xz + wy);
+                f3.r[3] = two * (xy + wz), f3.r[4] = one - two * (xx + zz), f3.r[5] = two * (yz - wx);
+                f3.r[6] = two * (xz - wy), f3.r[7] = two * (yz + wx), f3.r[8] = one - two * (xx + yy);
+                break;
+            }
+        }
+    }
+    const bool ball_per_frame = m.ball && !has_pairs && m.obstacle_count > 0;
+    vd_alias* scratch = reinterpret_cast<vd_alias*>(q.scratch);
+    std::uint32_t placed = 0;
+    for (std::uint32_t i = q.body_begin; i < q.body_end; ++i) {
+        const Body& b = m.bodies[i];
+        for (; placed < b.frame; ++placed) {
+            if constexpr (kPlanar) {
+                next_frame2(m.steps[placed], f2, joints);
+                if (ball_per_frame) alive &= ~ball_clear<true>(m, f2.x, f2.y, splat(0), q.reach[placed + 1]);
+            } else {
+                next_frame(m.steps[placed], f3, joints);
+                if (ball_per_frame) alive &= ~ball_clear<false>(m, f3.p[0], f3.p[1], f3.p[2], q.reach[placed + 1]);
+            }
+            if (!alive) return first_hit < W ? first_hit : -1;
+        }
+        vd_alias* s = scratch + (i - q.body_begin) * kPerBody;
+        if constexpr (kPlanar) place_body2(b, f2, s);
+        else place_body(b, f3, s);
+        const Bits test = alive & ~clear0;
+        if (!test) continue;
+        const int h = hit_obstacle<kPlanar>(m, q, b, s, test);
+        if (h < W) {
+            record(h);
+            if (!alive) return first_hit;
+        }
+    }
+    for (std::uint32_t k = q.pair_begin; k < q.pair_end && alive; ++k) {
+        const std::uint32_t ia = m.pair_a[k], ib = m.pair_b[k];
+        const vd_alias* sa = scratch + (ia - q.body_begin) * kPerBody;
+        const vd_alias* sb = scratch + (ib - q.body_begin) * kPerBody;
+        // overlaps(body_box[a], body_box[b]) (broadphase.hpp).
+        const vi over = le(sa[kLo], sb[kHi]) & le(sb[kLo], sa[kHi]) & le(sa[kLo + 1], sb[kHi + 1]) &
+                        le(sb[kLo + 1], sa[kHi + 1]) & le(sa[kLo + 2], sb[kHi + 2]) & le(sb[kLo + 2], sa[kHi + 2]);
+        for (Bits r = bits(over) & alive; r; r &= r - 1) {
+            const int l = __builtin_ctz(r);
+            if (m.pair_exact(m.context, lane_shape(m.bodies[ia], sa, l), lane_shape(m.bodies[ib], sb, l))) {
+                record(l);
+                break;
+            }
+        }
+    }
+    return first_hit < W ? first_hit : -1;
+}
+
+}  // namespace
+
+std::int64_t QS_LANES_ENTRY(const Model& m, const Query& q) {
+    for (std::size_t c0 = 0; c0 < q.count; c0 += W) {
+        const int h = q.planar ? block<true>(m, q, c0) : block<false>(m, q, c0);
+        if (h >= 0) return static_cast<std::int64_t>(c0) + h;
+    }
+    return -1;
+}
+
+}  // namespace qs::lanes
