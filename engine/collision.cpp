@@ -669,9 +669,11 @@ const char* simd_name(SimdIsa isa) {
 
 SimdIsa default_simd() {
     static const SimdIsa chosen = [] {
-        SimdIsa best = SimdIsa::Sse2;
-        for (SimdIsa i : {SimdIsa::Avx2, SimdIsa::Avx512})
-            if (simd_supported(i)) best = i;
+        // AVX2 even where AVX-512 runs: on the AMD EPYC (Zen 4) this was measured on, 8 lanes
+        // were slower than 4 on every bundled robot (a 512-bit operation costs two 256-bit ones
+        // there, and a batch that stops at a hit wastes more of 8 lanes than of 4).
+        // QS_SIMD=avx512 selects them.
+        const SimdIsa best = simd_supported(SimdIsa::Avx2) ? SimdIsa::Avx2 : SimdIsa::Sse2;
         if (const char* want = std::getenv("QS_SIMD"))
             for (SimdIsa i : {SimdIsa::Scalar, SimdIsa::Sse2, SimdIsa::Avx2, SimdIsa::Avx512})
                 if (std::strcmp(want, simd_name(i)) == 0 && simd_supported(i)) return i;

@@ -27,8 +27,8 @@ struct Contact {
 
 // Whether this CPU can run the lane path for `isa` (Scalar and Sse2: always, on x86-64).
 [[nodiscard]] bool simd_supported(SimdIsa isa);
-// The widest supported one, unless the environment variable QS_SIMD names another
-// (scalar, sse2, avx2, avx512; one the CPU lacks falls back to the widest supported).
+// AVX2 where the CPU has it, else SSE2, unless the environment variable QS_SIMD names another
+// (scalar, sse2, avx2, avx512; one the CPU lacks is ignored).
 [[nodiscard]] SimdIsa default_simd();
 [[nodiscard]] const char* simd_name(SimdIsa isa);
 

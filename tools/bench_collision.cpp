@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
         }
     }
     if (n == 0) n = 1;
-    std::printf("%zu random configurations of each full robot, native vs FCL (%s)\n\n", n,
+    std::printf("%zu random configurations of each full robot, native (lanes: %s; QS_SIMD=scalar|sse2|avx2|avx512) "
+                "vs FCL (%s)\n\n", n, simd_name(default_simd()),
                 FclChecker::default_solver == FclSolver::Libccd ? "GST_LIBCCD" : "GST_INDEP");
     std::printf("| scene | dof | obstacles | bodies | self pairs | colliding | native ns/config | FCL ns/config | FCL / native "
                 "| native ns/free config | FCL ns/free config | FCL / native, free |\n");
