@@ -181,7 +181,7 @@ struct NativeChecker::Impl {
     }
 
     void init_lanes(const Model& m) {
-        bool ok = m.chain.links() < 64;
+        bool ok = m.chain.links() < 64 && (linear || use_masks);  // lanes::Model::obstacle_mode
         for (const LinkStep& st : steps) {
             lanes::Step o{};
             std::copy(st.next.rot.m, st.next.rot.m + 9, o.next_rot);
@@ -233,12 +233,11 @@ struct NativeChecker::Impl {
         lm.pair_a = m.self_pairs.a.data(), lm.pair_b = m.self_pairs.b.data();
         lm.world_planar = planar;
         lm.ball = ball;
-        lm.obstacle_mode = linear ? 0 : (use_masks ? 1 : 2);
+        lm.obstacle_mode = linear ? 0 : 1;
         lm.context = this;
         lm.obstacle_exact = &lane_obstacle_exact;
         lm.pair_exact = &lane_pair_exact;
         lm.candidates = &lane_candidates_of;
-        lm.obstacle_scan = &lane_obstacle_scan;
         for (const Level& l : m.levels) {
             bool level_ok = ok && l.body_begin <= l.body_end;
             for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
@@ -289,12 +288,6 @@ struct NativeChecker::Impl {
     static bool lane_pair_exact(void*, const lanes::Shape& a, const lanes::Shape& b) {
         return np::overlap(to_shape(a), to_shape(b));
     }
-    static bool lane_obstacle_scan(void* context, const lanes::Shape& s, const double lo[3], const double hi[3]) {
-        Impl& im = *static_cast<Impl*>(context);
-        const np::Shape sh = to_shape(s);
-        const Aabb q{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
-        return im.grid.any(q, im.grid_scratch, [&](std::uint32_t k) { return im.overlap(sh, k); });
-    }
     static std::uint32_t lane_candidates_of(void* context, const double lo[3], const double hi[3], std::uint32_t* out) {
         Impl& im = *static_cast<Impl*>(context);
         const Aabb q{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
@@ -303,8 +296,7 @@ struct NativeChecker::Impl {
             out[n++] = k;
             return false;
         };
-        if (im.use_masks) (void)im.masks.any(q, add);
-        else (void)im.grid.any(q, im.grid_scratch, add);
+        (void)im.masks.any(q, add);
         return n;
     }
 
@@ -673,7 +665,9 @@ SimdIsa default_simd() {
         // were slower than 4 on every bundled robot (a 512-bit operation costs two 256-bit ones
         // there, and a batch that stops at a hit wastes more of 8 lanes than of 4).
         // QS_SIMD=avx512 selects them.
-        const SimdIsa best = simd_supported(SimdIsa::Avx2) ? SimdIsa::Avx2 : SimdIsa::Sse2;
+        // Without AVX2 the scalar path: SSE2's 2 lanes ran more instructions per configuration
+        // than it on every bundled robot (QS_SIMD=sse2 still selects them).
+        const SimdIsa best = simd_supported(SimdIsa::Avx2) ? SimdIsa::Avx2 : SimdIsa::Scalar;
         if (const char* want = std::getenv("QS_SIMD"))
             for (SimdIsa i : {SimdIsa::Scalar, SimdIsa::Sse2, SimdIsa::Avx2, SimdIsa::Avx512})
                 if (std::strcmp(want, simd_name(i)) == 0 && simd_supported(i)) return i;

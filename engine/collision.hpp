@@ -27,15 +27,16 @@ struct Contact {
 
 // Whether this CPU can run the lane path for `isa` (Scalar and Sse2: always, on x86-64).
 [[nodiscard]] bool simd_supported(SimdIsa isa);
-// AVX2 where the CPU has it, else SSE2, unless the environment variable QS_SIMD names another
+// AVX2 where the CPU has it, else Scalar, unless the environment variable QS_SIMD names another
 // (scalar, sse2, avx2, avx512; one the CPU lacks is ignored).
 [[nodiscard]] SimdIsa default_simd();
 [[nodiscard]] const char* simd_name(SimdIsa isa);
 
 class NativeChecker {
 public:
-    // Batches of two or more configurations go through the lane path of default_simd(): the
-    // same verdicts as the scalar path, several configurations per instruction.
+    // Batches of two or more configurations go through the lane path of default_simd() (scenes
+    // of at most 64 obstacles): the same verdicts as the scalar path, several configurations per
+    // instruction.
     explicit NativeChecker(const Model& model);
     ~NativeChecker();
     NativeChecker(NativeChecker&&) noexcept;

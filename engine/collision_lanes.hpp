@@ -62,8 +62,9 @@ struct Model {
     bool world_planar;   // NativeChecker::Impl::planar
     bool ball;           // few enough obstacles for the reach-ball test
     // How a body's obstacles are found: 0 every obstacle is tested in the lanes (few of them);
-    // 1 the candidates of the lanes' union box, tested in the lanes; 2 per lane, by the scalar
-    // broad and narrow phase (many obstacles: the union box of distant lanes holds too many).
+    // 1 the candidates of the lanes' union box (AxisMasks), tested in the lanes. Scenes beyond
+    // the masks (the grid) take the scalar path: the union box of distant lanes holds too many
+    // candidates, and a grid query per lane cost more than the lanes saved (spatial_snake.qs).
     std::uint8_t obstacle_mode;
     void* context;  // the NativeChecker::Impl, for the callbacks
     // The scalar exact tests (collision.cpp), the same functions the scalar path calls.
@@ -71,8 +72,6 @@ struct Model {
     bool (*pair_exact)(void* context, const Shape& a, const Shape& b);
     // Obstacles whose box may overlap [lo, hi] (a superset of those that do), into out.
     std::uint32_t (*candidates)(void* context, const double lo[3], const double hi[3], std::uint32_t* out);
-    // Whether the shape, bounded by [lo, hi], hits an obstacle (NativeChecker::Impl::hit_obstacle).
-    bool (*obstacle_scan)(void* context, const Shape& s, const double lo[3], const double hi[3]);
 };
 
 struct Query {

@@ -386,15 +386,6 @@ template <bool kPlanar>
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
 inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes) {
-    if (m.obstacle_mode == 2) {
-        for (Bits r = lanes; r; r &= r - 1) {
-            const int l = __builtin_ctz(r);
-            const double lo[3] = {s[kLo][l], s[kLo + 1][l], s[kLo + 2][l]};
-            const double hi[3] = {s[kHi][l], s[kHi + 1][l], s[kHi + 2][l]};
-            if (m.obstacle_scan(m.context, lane_shape(b, s, l), lo, hi)) return l;
-        }
-        return W;
-    }
     const Bits start = lanes;
     if (m.obstacle_mode == 0) {
         for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes);
