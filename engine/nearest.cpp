@@ -4,8 +4,10 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
+#include <utility>
 
 // The lower bound of the metric over a kd node's bounding box (in storage coordinates).
 //
@@ -27,11 +29,13 @@
 //     its partial sum g(c) = c + c^3/24 + 3c^5/640 is a lower bound as well, and cheap.
 // Boxes are stored as floats rounded outward, so they only ever grow the true box.
 //
-// Leaf scans use the same idea per node: a lower bound of qs::distance from the partial sums
-// (sqrt(a) + sqrt(b) >= sqrt(a + b), and the chord |q -+ p| <= acos|q.p| for quaternions) rejects
-// most nodes before any sqrt or acos; a node that survives gets its distance computed with exactly
-// qs::distance's operations in qs::distance's order, so the value is bit-identical to it (in
-// builds without FMA contraction, the default on x86-64).
+// Leaf scans use the same idea per node: a squared lower bound of qs::distance (the key: sums of
+// squares over all blocks, the chord |q -+ p| <= acos|q.p| for quaternions; floats on joint-only
+// levels, see JointsFilter) is computed for every node of the leaf without branches, sqrt or
+// acos; a node whose key is within the limit gets its distance computed with exactly
+// qs::distance's operations in qs::distance's order, so the value is bit-identical to it (the
+// build has no FMA contraction). The smallest key's node goes first, so that the limit it sets
+// rejects nearly all the others.
 //
 // Rounding: the bounds are sums of non-negative terms, each computed to a few ulps, so they exceed
 // their exact values by a relative 1e-15 at most. qs::distance's acos is ill-conditioned at 0: an
@@ -48,6 +52,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr float kInfF = std::numeric_limits<float>::infinity();
 constexpr std::size_t kMaxStride = 256;  // Metric::block is 8 bits, so levels stay far below this
 
 // Floats just below / above x, for boxes that must contain x.
@@ -91,6 +96,16 @@ inline double wrap_diff(double d) {
     return wrap_angle(d);
 }
 
+// Two lanes of doubles, GCC's vector extension: SSE2 in the default build. Loads go through
+// memcpy, so no alignment is assumed.
+using v2d = double __attribute__((vector_size(16)));
+inline v2d splat(double x) { return v2d{x, x}; }
+inline v2d load2(const double* p) {
+    v2d v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
 // What the specialised kernels need of the metric.
 struct Shape {
     std::size_t stride;
@@ -103,13 +118,35 @@ struct Shape {
 // A level metric_for builds: P position coordinates (a weight-1 block, none when P = 0), a
 // rotation block (R = 1: one wrapped angle, R = 2: a quaternion, R = 0: none) and a weight-1
 // joint block (W: with wrapped coordinates).
-template <int P, int R, bool W>
+// N: the stride when known at compile time (0: read from the shape), so that the common strides
+// get their coordinate loops unrolled and the query held in registers.
+template <int P, int R, bool W, std::size_t N>
 struct Kernel {
     static constexpr std::size_t kRot = P;
-    static constexpr std::size_t kRotEnd = R == 0 ? P : R == 1 ? P + 1 : P + 4;
+    static std::size_t stride(const Shape& s) { return N != 0 ? N : s.stride; }
 
     // Lower bound of the distance from q (qx: wrapped angles in [-pi, pi)) to the box.
     static double box_bound(const Shape& s, const float* lo, const float* hi, const double* q, const double* qx) {
+        if constexpr (P == 0 && R == 0 && !W) {
+            // One block of linear coordinates: its squared gaps summed two at a time.
+            v2d acc = splat(0.0);
+            std::size_t k = 0;
+            for (; k + 2 <= stride(s); k += 2) {
+                const v2d x = load2(q + k);
+                const v2d l = {lo[k], lo[k + 1]}, h = {hi[k], hi[k + 1]};
+                v2d o = l - x;
+                const v2d o2 = x - h;
+                o = o > o2 ? o : o2;
+                o = o > splat(0.0) ? o : splat(0.0);
+                acc += o * o;
+            }
+            double g = acc[0] + acc[1];
+            if (k < stride(s)) {
+                const double o = gap(q[k], lo[k], hi[k]);
+                g += o * o;
+            }
+            return std::sqrt(g);
+        }
         double total = 0;
         if constexpr (P > 0) {
             double g = 0;
@@ -131,7 +168,7 @@ struct Kernel {
             total += s.w_rot * chord_angle_bound(std::sqrt(std::min(a, b)));
         }
         double g = 0;
-        for (std::size_t k = s.joints_begin; k < s.stride; ++k) {
+        for (std::size_t k = s.joints_begin; k < stride(s); ++k) {
             const double o = W && s.wrapped[k] ? arc_offset(qx[k], lo[k], hi[k]) : gap(q[k], lo[k], hi[k]);
             g += o * o;
         }
@@ -161,7 +198,7 @@ struct Kernel {
         const double rest2 = rest * rest;
         double sj = 0;
         std::size_t k = s.joints_begin;
-        for (; k + 4 <= s.stride; k += 4) {
+        for (; k + 4 <= stride(s); k += 4) {
             for (std::size_t i = k; i < k + 4; ++i) {
                 double d = p[i] - q[i];
                 if (W && s.wrapped[i]) d = wrap_diff(d);
@@ -169,7 +206,7 @@ struct Kernel {
             }
             if (sp + sj > rest2) return kInf;
         }
-        for (; k < s.stride; ++k) {
+        for (; k < stride(s); ++k) {
             double d = p[k] - q[k];
             if (W && s.wrapped[k]) d = wrap_diff(d);
             sj += d * d;
@@ -183,6 +220,7 @@ struct Kernel {
         if (s.has_joints) total += std::sqrt(sj);
         return total;
     }
+
 };
 
 // Any other metric: per-block loops over the coordinates' kinds.
@@ -286,6 +324,7 @@ NearestIndex::NearestIndex(const Metric& metric, const std::vector<double>* poin
         }
         if (layout_ == Layout::Generic) joints_wrap_ = false;
     }
+    float_layout_ = float_ok_ = layout_ == Layout::Joints && !joints_wrap_;
 }
 
 void NearestIndex::reserve(std::size_t nodes) {
@@ -294,6 +333,7 @@ void NearestIndex::reserve(std::size_t nodes) {
     nodes_.reserve(2 * leaves);
     boxes_.reserve(4 * leaves * stride_);
     bucket_ids_.reserve(leaves * kBucket);
+    if (float_layout_) bucket_f_.reserve(leaves * kBucket * stride_);
     erased_bits_.reserve(nodes / 64 + 1);
 }
 
@@ -301,6 +341,8 @@ void NearestIndex::clear() {
     nodes_.clear();
     boxes_.clear();
     bucket_ids_.clear();
+    bucket_f_.clear();
+    float_ok_ = float_layout_;
     free_nodes_.clear();
     free_buckets_.clear();
     erased_bits_.clear();
@@ -312,7 +354,7 @@ std::size_t NearestIndex::memory_bytes() const {
     return sizeof(*this) + nodes_.capacity() * sizeof(Node) + boxes_.capacity() * sizeof(float) +
            (bucket_ids_.capacity() + free_nodes_.capacity() + free_buckets_.capacity() +
             scratch_ids_.capacity() + block_begin_.capacity() + block_end_.capacity()) * sizeof(std::uint32_t) +
-           erased_bits_.capacity() * sizeof(std::uint64_t) +
+           erased_bits_.capacity() * sizeof(std::uint64_t) + bucket_f_.capacity() * sizeof(float) +
            wrapped_.capacity() + metric_.kind.capacity() + metric_.block.capacity() + metric_.block_is_quat.capacity() +
            (metric_.block_weight.capacity() + metric_.lower.capacity() + metric_.upper.capacity()) * sizeof(double);
 }
@@ -340,7 +382,24 @@ std::uint32_t NearestIndex::new_bucket() {
         return b;
     }
     bucket_ids_.resize(bucket_ids_.size() + kBucket);
+    if (float_layout_) bucket_f_.resize(bucket_f_.size() + kBucket * stride_);
     return static_cast<std::uint32_t>(bucket_ids_.size() / kBucket - 1);
+}
+
+void NearestIndex::put(std::uint32_t bucket, std::uint32_t slot, std::uint32_t id) {
+    bucket_ids_[static_cast<std::size_t>(bucket) * kBucket + slot] = id;
+    if (!float_layout_) return;
+    const double* p = points_->data() + static_cast<std::size_t>(id) * stride_;
+    float* c = bucket_f_.data() + static_cast<std::size_t>(bucket) * kBucket * stride_ + slot;
+    for (std::size_t k = 0; k < stride_; ++k) {
+        // Beyond the float filter's range (see JointsFloat): queries take the double kernel.
+        if (!(std::fabs(p[k]) <= 1e30)) {
+            float_ok_ = false;
+            c[k * kBucket] = 0;
+        } else {
+            c[k * kBucket] = static_cast<float>(p[k]);
+        }
+    }
 }
 
 // The box of a non-empty set of ids. A wrapped coordinate gets the shorter of [min, max] and the
@@ -407,7 +466,7 @@ std::uint32_t NearestIndex::build(std::uint32_t* first, std::uint32_t* last) {
     set_box(idx, first, last);
     if (n <= kBucket) {
         const std::uint32_t b = new_bucket();
-        std::copy(first, last, bucket_ids_.begin() + static_cast<std::ptrdiff_t>(b) * kBucket);
+        for (std::uint32_t i = 0; i < n; ++i) put(b, i, first[i]);
         Node& leaf = nodes_[idx];
         leaf = Node{};
         leaf.dim = kLeaf;
@@ -510,7 +569,7 @@ void NearestIndex::insert(std::uint32_t id) {
     path[depth] = node;
     Node& leaf = nodes_[node];
     if (leaf.count < kBucket) {
-        bucket_ids_[static_cast<std::size_t>(leaf.child[0]) * kBucket + leaf.count] = id;
+        put(leaf.child[0], leaf.count, id);
         ++leaf.count;
         grow_box(node, id);
     } else {
@@ -559,6 +618,156 @@ std::size_t NearestIndex::depth() const {
 
 namespace {
 
+// The best node so far, and the limit beyond which a box or node cannot beat it (see the margin
+// at the top).
+struct Best {
+    double d = kInf, limit = kInf, limit2 = kInf;
+    std::int64_t id = -1;
+    double slack;
+
+    void offer(double dist, std::uint32_t node) {
+        if (dist < d || (dist == d && node < id)) {
+            d = dist;
+            id = node;
+            limit = d + d * 1e-12 + slack;
+            limit2 = limit * limit;
+        }
+    }
+};
+
+// One leaf as search() hands it to a kernel.
+struct LeafView {
+    const std::uint32_t* ids;
+    std::uint32_t count;
+    const double* points;  // the tree's buffer, stride doubles per id
+    const std::uint64_t* erased;
+    const float* coords;   // the bucket's float copy (JointsFloat only)
+};
+
+inline bool erased_in(const std::uint64_t* bits, std::uint32_t id) { return (bits[id >> 6] >> (id & 63)) & 1; }
+
+// Joint-only levels without wrapped joints (the arms): leaves also keep their coordinates as
+// floats, SoA (stride rows of kBucket), and a leaf scan filters its slots by a float key computed
+// four slots at a time, then computes qs::distance exactly (from the tree's doubles) only for the
+// slots the filter cannot reject.
+//
+// Why the filter never rejects a node at distance <= limit. Let u = 2^-24, n the stride, p the
+// node, q the query, p', q' their floats (round to nearest, |p| < 1e30, so |p - p'| <= u|p| + e
+// with e = 2^-150 for subnormals), a = p' - q' (exact) and D = p - q. Then D = a + err with
+// |err_k| <= u(|p_k| + |q_k|) + 2e, and |p| <= |q| + |D| (Euclidean norms), so
+//   |D| (1 + u) >= |a| - 2u|q| - 2e sqrt(n).
+// The float key sums fl(fl(p'_k - q'_k)^2) in order: a float difference is exact or has relative
+// error u (subnormal differences are exact), each square adds u and at most e absolute, the sum
+// (n - 1) u: key <= (1 + u)^(n+1) |a|^2 + 2ne. Hence |D| > limit whenever
+//   key > T = (1 + u)^(n+1) (limit (1 + u) + 2u|q| + 2e sqrt(n))^2 + 2ne,
+// which threshold() rounds up generously (a relative 1e-12, and 1e-40 for the e terms).
+struct JointsFilter {
+    using v4f = float __attribute__((vector_size(16)));
+    static constexpr float kFloatMax = std::numeric_limits<float>::max();
+    double qnorm2_u;    // 2u|q|
+    double growth;      // bounds (1 + u)^(n+1), with the margin
+    float qf[kMaxStride];
+
+    JointsFilter(const double* q, std::size_t n) {
+        double s = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            s += q[k] * q[k];
+            qf[k] = static_cast<float>(q[k]);
+        }
+        qnorm2_u = 2 * 0x1p-24 * std::sqrt(s) * (1 + 1e-12);
+        growth = (1 + 1e-12) / (1 - static_cast<double>(n + 1) * 0x1p-24);
+    }
+    // Whether the query's floats are within the derivation's range.
+    static bool usable(const double* q, std::size_t n) {
+        for (std::size_t k = 0; k < n; ++k)
+            if (!(std::fabs(q[k]) <= 1e30)) return false;
+        return true;
+    }
+    [[nodiscard]] float threshold(double limit) const {
+        if (!(limit < 1e30)) return std::numeric_limits<float>::infinity();
+        const double a = limit * (1 + 0x1p-24) * (1 + 1e-15) + qnorm2_u + 1e-40;
+        const double t = a * a * growth + 1e-40;
+        // Rounding t (1 + 2^-22) to the nearest float gives a float above t.
+        return t >= 0.5 * kFloatMax ? std::numeric_limits<float>::infinity() : static_cast<float>(t * (1 + 0x1p-22));
+    }
+};
+
+template <std::size_t N>
+struct JointsFloat {
+    using Exact = Kernel<0, 0, false, N>;
+    using v4f = JointsFilter::v4f;
+    Shape shape;
+    const JointsFilter* filter;
+
+    double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
+        return Exact::box_bound(shape, lo, hi, q, qx);
+    }
+    void leaf(const LeafView& v, const double* q, Best& best) const {
+        const std::size_t n = Exact::stride(shape);
+        alignas(16) float keys[NearestIndex::kBucket];
+        v4f vmin = {kInfF, kInfF, kInfF, kInfF};
+        using v4i = int __attribute__((vector_size(16)));
+        const v4i lanes = {0, 1, 2, 3};
+        const v4i count = {static_cast<int>(v.count), static_cast<int>(v.count), static_cast<int>(v.count),
+                           static_cast<int>(v.count)};
+        const v4f inf = {kInfF, kInfF, kInfF, kInfF};
+        for (std::uint32_t base = 0; base < v.count; base += 8) {
+            v4f acc[2] = {};
+            for (std::size_t k = 0; k < n; ++k) {
+                const float* row = v.coords + k * NearestIndex::kBucket + base;
+                const float qk = filter->qf[k];
+                const v4f qv = {qk, qk, qk, qk};
+                for (int j = 0; j < 2; ++j) {
+                    v4f x;
+                    std::memcpy(&x, row + 4 * j, sizeof x);
+                    const v4f d = x - qv;
+                    acc[j] += d * d;
+                }
+            }
+            for (int j = 0; j < 2; ++j) {
+                const int at = static_cast<int>(base) + 4 * j;
+                const v4i at4 = {at, at, at, at};
+                const v4f key = lanes + at4 < count ? acc[j] : inf;  // slots past the count: never candidates
+                std::memcpy(keys + at, &key, sizeof key);
+                vmin = key < vmin ? key : vmin;
+            }
+        }
+        const float m = std::min(std::min(vmin[0], vmin[1]), std::min(vmin[2], vmin[3]));
+        float t = filter->threshold(best.limit);
+        if (!(m <= t)) return;
+        const auto offer = [&](std::uint32_t i) {
+            const std::uint32_t id = v.ids[i];
+            if (!erased_in(v.erased, id)) best.offer(Exact::distance(shape, q, v.points + static_cast<std::size_t>(id) * n, kInf, kInf), id);
+        };
+        // The slot of the smallest key first: it is nearly always the leaf's nearest, and the
+        // limit it sets rejects nearly all the others.
+        std::uint32_t arg = 0;
+        while (keys[arg] != m) ++arg;
+        offer(arg);
+        t = filter->threshold(best.limit);
+        for (std::uint32_t i = 0; i < v.count; ++i)
+            if (keys[i] <= t && i != arg) {
+                offer(i);
+                t = filter->threshold(best.limit);
+            }
+    }
+};
+
+
+// A leaf's live nodes, each offered with its distance: dist(p) for p the node's stride doubles.
+template <class Dist>
+void scan_points(const LeafView& v, std::size_t stride, Best& best, const Dist& dist) {
+    for (std::uint32_t i = 0; i < v.count; ++i) {
+        const double* p = v.points + static_cast<std::size_t>(v.ids[i]) * stride;
+        __builtin_prefetch(p);
+        __builtin_prefetch(p + stride - 1);
+    }
+    for (std::uint32_t i = 0; i < v.count; ++i) {
+        const std::uint32_t id = v.ids[i];
+        if (!erased_in(v.erased, id)) best.offer(dist(v.points + static_cast<std::size_t>(id) * stride), id);
+    }
+}
+
 // Adapters so that search() calls both kernel kinds alike.
 template <class K>
 struct Specialised {
@@ -566,17 +775,21 @@ struct Specialised {
     double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
         return K::box_bound(shape, lo, hi, q, qx);
     }
-    double distance(const double* q, const double* p, double limit, double limit2) const {
-        return K::distance(shape, q, p, limit, limit2);
+    void leaf(const LeafView& v, const double* q, Best& best) const {
+        scan_points(v, K::stride(shape), best,
+                    [&](const double* p) { return K::distance(shape, q, p, best.limit, best.limit2); });
     }
 };
 
 struct Generic {
     GenericKernel k;
+    std::size_t stride;
     double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
         return k.box_bound(lo, hi, q, qx);
     }
-    double distance(const double* q, const double* p, double limit, double) const { return k.distance(q, p, limit); }
+    void leaf(const LeafView& v, const double* q, Best& best) const {
+        scan_points(v, stride, best, [&](const double* p) { return k.distance(q, p, best.limit); });
+    }
 };
 
 }  // namespace
@@ -585,7 +798,6 @@ struct Generic {
 // bound exceeds the best distance so far (plus the margin).
 template <class K>
 std::int64_t NearestIndex::search(const K& kernel, const double* q) const {
-    const double* pts = points_->data();
     const std::size_t n = stride_;
     std::array<double, kMaxStride> qx;
     for (std::size_t k = 0; k < n; ++k) qx[k] = wrapped_[k] ? wrap_angle(q[k]) : q[k];
@@ -601,8 +813,8 @@ std::int64_t NearestIndex::search(const K& kernel, const double* q) const {
     };
     std::array<Pending, kMaxDepth + 1> stack;
     std::size_t sp = 0;
-    double best = kInf, limit = kInf, limit2 = kInf;
-    std::int64_t best_id = -1;
+    Best best;
+    best.slack = slack_abs_;
     std::uint32_t node = root_;
     for (;;) {
         bool pruned = false;
@@ -611,11 +823,11 @@ std::int64_t NearestIndex::search(const K& kernel, const double* q) const {
             const double b0 = bound_of(nd.child[0]), b1 = bound_of(nd.child[1]);
             const int near = b0 <= b1 ? 0 : 1;
             const double bn = near == 0 ? b0 : b1, bf = near == 0 ? b1 : b0;
-            if (bn > limit) {
+            if (bn > best.limit) {
                 pruned = true;
                 break;
             }
-            if (bf <= limit) {
+            if (bf <= best.limit) {
                 assert(sp < stack.size());
                 stack[sp++] = Pending{nd.child[1 - near], bf};
             }
@@ -623,53 +835,59 @@ std::int64_t NearestIndex::search(const K& kernel, const double* q) const {
         }
         if (!pruned) {
             const Node& leaf = nodes_[node];
-            const std::uint32_t* ids = bucket_ids_.data() + static_cast<std::size_t>(leaf.child[0]) * kBucket;
-            for (std::uint32_t i = 0; i < leaf.count; ++i) {
-                const double* p = pts + static_cast<std::size_t>(ids[i]) * n;
-                __builtin_prefetch(p);
-                __builtin_prefetch(p + n - 1);
-            }
-            for (std::uint32_t i = 0; i < leaf.count; ++i) {
-                const std::uint32_t id = ids[i];
-                if (is_erased(id)) continue;
-                const double d = kernel.distance(q, pts + static_cast<std::size_t>(id) * n, limit, limit2);
-                if (d < best || (d == best && id < best_id)) {
-                    best = d;
-                    best_id = id;
-                    limit = best + best * 1e-12 + slack_abs_;
-                    limit2 = limit * limit;
-                }
-            }
+            const std::size_t b = leaf.child[0];
+            kernel.leaf(LeafView{bucket_ids_.data() + b * kBucket, leaf.count, points_->data(), erased_bits_.data(),
+                                 float_layout_ ? bucket_f_.data() + b * kBucket * n : nullptr},
+                        q, best);
         }
         // Resume at the most recent far child that may still hold something nearer.
         for (;;) {
-            if (sp == 0) return best_id;
+            if (sp == 0) return best.id;
             const Pending& e = stack[--sp];
-            if (e.bound > limit) continue;
+            if (e.bound > best.limit) continue;
             node = e.node;
             break;
         }
     }
 }
 
+
 std::int64_t NearestIndex::nearest(const double* q) const {
     if (root_ == kNone || size() == 0) return -1;
     Shape s{stride_, joints_begin_, joints_begin_ < stride_, 0, wrapped_.data()};
     if (layout_ == Layout::SE2 || layout_ == Layout::SE3) s.w_rot = metric_.block_weight[1];
+    // The kernel for the layout, with the stride fixed at compile time where it is one of these.
+    std::int64_t found = -1;
+    const auto run = [&]<int P, int R, bool W, std::size_t... Ns>(std::index_sequence<Ns...>) {
+        const bool fixed = ((stride_ == Ns && (found = search(Specialised<Kernel<P, R, W, Ns>>{s}, q), true)) || ...);
+        if (!fixed) found = search(Specialised<Kernel<P, R, W, 0>>{s}, q);
+        return found;
+    };
+    using Strides = std::index_sequence<1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12>;  // joint-only levels
+    using None = std::index_sequence<>;  // the others: the stride read at run time
+    if (float_layout_ && float_ok_ && JointsFilter::usable(q, stride_)) {
+        const JointsFilter filter(q, stride_);
+        const auto run_float = [&]<std::size_t... Ns>(std::index_sequence<Ns...>) {
+            const bool fixed = ((stride_ == Ns && (found = search(JointsFloat<Ns>{s, &filter}, q), true)) || ...);
+            if (!fixed) found = search(JointsFloat<0>{s, &filter}, q);
+            return found;
+        };
+        return run_float(Strides{});
+    }
     switch (layout_) {
         case Layout::Joints:
-            return joints_wrap_ ? search(Specialised<Kernel<0, 0, true>>{s}, q) : search(Specialised<Kernel<0, 0, false>>{s}, q);
+            return joints_wrap_ ? run.template operator()<0, 0, true>(Strides{}) : run.template operator()<0, 0, false>(Strides{});
         case Layout::R2:
-            return joints_wrap_ ? search(Specialised<Kernel<2, 0, true>>{s}, q) : search(Specialised<Kernel<2, 0, false>>{s}, q);
+            return joints_wrap_ ? run.template operator()<2, 0, true>(None{}) : run.template operator()<2, 0, false>(None{});
         case Layout::R3:
-            return joints_wrap_ ? search(Specialised<Kernel<3, 0, true>>{s}, q) : search(Specialised<Kernel<3, 0, false>>{s}, q);
+            return joints_wrap_ ? run.template operator()<3, 0, true>(None{}) : run.template operator()<3, 0, false>(None{});
         case Layout::SE2:
-            return joints_wrap_ ? search(Specialised<Kernel<2, 1, true>>{s}, q) : search(Specialised<Kernel<2, 1, false>>{s}, q);
+            return joints_wrap_ ? run.template operator()<2, 1, true>(None{}) : run.template operator()<2, 1, false>(None{});
         case Layout::SE3:
-            return joints_wrap_ ? search(Specialised<Kernel<3, 2, true>>{s}, q) : search(Specialised<Kernel<3, 2, false>>{s}, q);
+            return joints_wrap_ ? run.template operator()<3, 2, true>(None{}) : run.template operator()<3, 2, false>(None{});
         case Layout::Generic: break;
     }
-    return search(Generic{GenericKernel{&metric_, block_begin_.data(), block_end_.data(), block_begin_.size()}}, q);
+    return search(Generic{GenericKernel{&metric_, block_begin_.data(), block_end_.data(), block_begin_.size()}, stride_}, q);
 }
 
 std::int64_t nearest_brute_force(const Metric& metric, const std::vector<double>& points, std::size_t count,

@@ -2,8 +2,10 @@
 // Exact nearest neighbour of a planner tree under a level's metric (engine/space.hpp).
 //
 // An incremental bucketed kd-tree over the storage coordinates. It indexes the tree's own
-// configuration buffer (stride doubles per node id) and copies no coordinates: it reads through
-// the vector on every call, so the vector may grow and reallocate between calls. Leaves are
+// configuration buffer (stride doubles per node id), reading through the vector on every call, so
+// the vector may grow and reallocate between calls (a node's coordinates must not change once
+// inserted). On joint-only levels without wrapped joints (the arms) the leaves also keep a float
+// copy of their nodes' coordinates, SoA, for a vectorised filter (4 x stride bytes per slot). Leaves are
 // fixed-capacity buckets split at the median of their widest weighted coordinate; a subtree that
 // becomes unbalanced (a child holding more than 3/4 of it) is rebuilt at medians, so the depth
 // stays logarithmic whatever the insertion order (a tree advancing along a corridor inserts in
@@ -11,7 +13,8 @@
 // angles, which may span the seam), so a query far from the tree, as most RRT samples are, prunes
 // whole subtrees by the metric's lower bound over a box (wrapped angles and the sign ambiguity of
 // quaternions included). Leaves are scanned by a distance kernel specialised once per metric
-// layout, which gives up on a node as soon as a lower bound exceeds the best so far.
+// layout: a lower bound for every node of the leaf first (vectorised, no sqrt or acos), then
+// qs::distance, with its exact operations, for the few nodes the bound cannot reject.
 //
 // The result is exactly the node that minimises qs::distance (ties: the lowest id); pruning keeps
 // a tiny safety margin for rounding (see nearest.cpp), which costs no measurable speed.
@@ -60,10 +63,10 @@ private:
     enum class Layout : std::uint8_t { Joints, R2, R3, SE2, SE3, Generic };
 
     [[nodiscard]] double coord(const double* pts, std::uint32_t id, std::size_t k) const;
-    [[nodiscard]] bool is_erased(std::uint32_t id) const { return (erased_bits_[id >> 6] >> (id & 63)) & 1; }
     [[nodiscard]] float* box(std::uint32_t node) { return boxes_.data() + static_cast<std::size_t>(node) * 2 * stride_; }
     std::uint32_t new_node();
     std::uint32_t new_bucket();
+    void put(std::uint32_t bucket, std::uint32_t slot, std::uint32_t id);
     void set_box(std::uint32_t node, const std::uint32_t* first, const std::uint32_t* last);
     void grow_box(std::uint32_t node, std::uint32_t id);
     std::uint32_t build(std::uint32_t* first, std::uint32_t* last);
@@ -85,6 +88,11 @@ private:
     std::vector<Node> nodes_;
     std::vector<float> boxes_;               // per node: stride lows, then stride highs (outward-rounded)
     std::vector<std::uint32_t> bucket_ids_;  // kBucket slots per bucket
+    // Joint-only levels without wrapped joints: each bucket's coordinates as floats, SoA (stride
+    // rows of kBucket), for the leaf filter (nearest.cpp, JointsFloat).
+    std::vector<float> bucket_f_;
+    bool float_layout_ = false;
+    bool float_ok_ = false;  // no coordinate beyond the filter's range so far
     std::vector<std::uint32_t> free_nodes_, free_buckets_;
     std::vector<std::uint64_t> erased_bits_;
     std::uint32_t root_ = kNone;

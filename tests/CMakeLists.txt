@@ -20,6 +20,7 @@ qs_test(test_collision SOURCES test_collision.cpp LIBS qs_engine qs_fcl qs_test_
 qs_test(test_differential SOURCES test_differential.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
 
 qs_test(test_nearest SOURCES test_nearest.cpp LIBS qs_engine LABEL unit)
+qs_test(test_nearest_leaf SOURCES test_nearest_leaf.cpp LIBS qs_engine LABEL unit)
 
 # The planner (plan): fibers, edge validation, paths, QRRT; the qsplan command end to end.
 qs_test(test_fiber SOURCES test_fiber.cpp LIBS qs_engine qs_test_support LABEL unit)

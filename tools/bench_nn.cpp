@@ -1,6 +1,8 @@
 // Nearest-neighbour benchmark: query time of qs::NearestIndex against tree size for the level
 // kinds of the benchmark suite, with brute force for scale. Prints a markdown table.
-//   bench_nn [--max N] [--queries Q] [--workload uniform|rrt|both] [--space NAME]
+//   bench_nn [--max N] [--sizes N,N,...] [--queries Q] [--workload uniform|rrt|both] [--space NAME]
+// Sizes default to 10^3, 10^4, ... up to --max; --sizes lists them instead (small trees, where a
+// planner on the planar arms spends its time, are 100 to 1000 nodes).
 // Workloads:
 //   uniform: points and queries uniform in the level's bounds.
 //   rrt: the points are an RRT grown in half of the space (first coordinate below its midpoint:
@@ -121,10 +123,10 @@ void measure(const char* space, const char* workload, const qs::Metric& m, const
     std::fflush(stdout);
 }
 
-void run_uniform(const Space& s, std::size_t max_n, std::size_t queries, Totals& totals) {
+void run_uniform(const Space& s, const std::vector<std::size_t>& sizes, std::size_t queries, Totals& totals) {
     const qs::Metric& m = s.metric;
     const std::size_t n = m.stride();
-    for (std::size_t count = 1000; count <= max_n; count *= 10) {
+    for (const std::size_t count : sizes) {
         qs::Rng rng(42 + count);
         std::vector<double> pts(count * n);
         for (std::size_t i = 0; i < count; ++i) sample(m, rng, pts.data() + i * n);
@@ -136,22 +138,22 @@ void run_uniform(const Space& s, std::size_t max_n, std::size_t queries, Totals&
     }
 }
 
-// One RRT growth to max_n nodes, measured at 10^3, 10^4, ... nodes. The insert column is the
+// One RRT growth to the largest size, measured at each size (increasing). The insert column is the
 // growth's CPU time per node (its nearest query, steering and insert).
-void run_rrt(const Space& s, std::size_t max_n, std::size_t queries, Totals& totals) {
+void run_rrt(const Space& s, const std::vector<std::size_t>& sizes, std::size_t queries, Totals& totals) {
     const qs::Metric& m = s.metric;
     const std::size_t n = m.stride();
     const double range = 0.05 * m.extent;
     qs::Rng rng(99);
     std::vector<double> pts;
-    pts.reserve(max_n * n);
+    pts.reserve(sizes.back() * n);
     pts.resize(n);
     sample(m, rng, pts.data(), true);
     qs::NearestIndex index(m, &pts);
     index.insert(0);
     std::vector<double> x(n), y(n);
     double t0 = cpu_ns();
-    for (std::size_t count = 1000; count <= max_n; count *= 10) {
+    for (const std::size_t count : sizes) {
         while (index.size() < count) {
             sample(m, rng, x.data(), true);
             const std::int64_t near = index.nearest(x.data());
@@ -174,11 +176,30 @@ void run_rrt(const Space& s, std::size_t max_n, std::size_t queries, Totals& tot
 int main(int argc, char** argv) {
     std::size_t max_n = 1000000, queries = 10000;
     std::string workload = "both", only;
+    std::vector<std::size_t> sizes;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (std::strcmp(argv[i], "--max") == 0) max_n = std::strtoull(argv[i + 1], nullptr, 10);
         else if (std::strcmp(argv[i], "--queries") == 0) queries = std::strtoull(argv[i + 1], nullptr, 10);
         else if (std::strcmp(argv[i], "--workload") == 0) workload = argv[i + 1];
         else if (std::strcmp(argv[i], "--space") == 0) only = argv[i + 1];
+        else if (std::strcmp(argv[i], "--sizes") == 0) {
+            for (const char* c = argv[i + 1]; *c != 0;) {
+                char* end = nullptr;
+                const std::size_t v = std::strtoull(c, &end, 10);
+                if (end == c || v == 0) {
+                    std::fprintf(stderr, "bench_nn: --sizes wants increasing positive integers, e.g. 100,300,1000\n");
+                    return 2;
+                }
+                sizes.push_back(v);
+                c = *end == ',' ? end + 1 : end;
+            }
+        }
+    }
+    if (sizes.empty())
+        for (std::size_t count = 1000; count <= max_n; count *= 10) sizes.push_back(count);
+    if (sizes.empty() || !std::is_sorted(sizes.begin(), sizes.end())) {
+        std::fprintf(stderr, "bench_nn: no sizes, or sizes not increasing\n");
+        return 2;
     }
     const std::vector<Space> spaces = {
         {"R^8", make_metric(qs::BaseMode::None, 8)},
@@ -193,8 +214,8 @@ int main(int argc, char** argv) {
     Totals totals;
     for (const Space& s : spaces) {
         if (!only.empty() && only != s.name) continue;
-        if (workload != "rrt") run_uniform(s, max_n, queries, totals);
-        if (workload != "uniform") run_rrt(s, max_n, queries, totals);
+        if (workload != "rrt") run_uniform(s, sizes, queries, totals);
+        if (workload != "uniform") run_rrt(s, sizes, queries, totals);
     }
     std::printf("\n(checksum %llu, brute-force mismatches %zu)\n", static_cast<unsigned long long>(totals.checksum),
                 totals.mismatches);
