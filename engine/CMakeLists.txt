@@ -2,6 +2,7 @@
 add_library(qs_engine STATIC
   space.cpp
   fiber.cpp
+  fiber_base.cpp
   path.cpp
   qrrt.cpp
   atomic_file.cpp

@@ -101,6 +101,11 @@ struct SelfPairs {
     std::vector<std::uint32_t> a, b;  // body indices
 };
 
+// Where GrowQRRT takes the base of a fiber sample on the level below (engine/fiber_base.hpp):
+// a random vertex of its tree (the paper's text) or a uniform point on a random tree edge
+// (OMPL 1.5's QuotientSpaceGraph::sampleQuotient).
+enum class FiberBase : std::uint8_t { Vertex, Edge };
+
 // Planner settings; every default is documented in docs/qs-language.md.
 struct Settings {
     double range = 0;            // max step of Connect; 0: 0.2 x each level's extent
@@ -110,6 +115,7 @@ struct Settings {
     std::uint64_t iteration_limit = 0;  // 0: unlimited
     std::uint64_t seed = 1;
     bool simplify = true;        // shortcut the final path
+    FiberBase fiber_base = FiberBase::Vertex;
 };
 
 struct Sequence {

@@ -2,8 +2,10 @@
 // QRRT (Orthey & Toussaint, ISRR 2019, Algorithms 3-5): one RRT per level of a sequence of
 // quotient spaces, smallest first, the full robot last. Level k joins the queue once level k-1
 // has a path; the lower levels keep growing afterwards. Each iteration grows the level with the
-// fewest nodes (priority 1/(N+1)). Level 1 samples its space uniformly; level k samples a random
-// vertex of tree k-1 composed with a uniform sample of the fiber X_k / X_{k-1}. K = 1 is RRT.
+// fewest nodes (priority 1/(N+1)). Level 1 samples its space uniformly; level k samples a base
+// point of tree k-1 composed with a uniform sample of the fiber X_k / X_{k-1}. K = 1 is RRT.
+// The base point (Settings::fiber_base, engine/fiber_base.hpp): a random vertex, as the paper's
+// text says, or a uniform point on a random edge, as OMPL 1.5's QRRT does.
 //
 // Connection: as in the paper's OMPL implementation (QRRTImpl::grow with a GoalState), a level
 // is connected when a node added by Connect equals its goal, which happens through the
@@ -29,6 +31,7 @@
 #include <vector>
 
 #include "engine/fiber.hpp"
+#include "engine/fiber_base.hpp"
 #include "engine/model.hpp"
 #include "engine/motion.hpp"
 #include "engine/nearest.hpp"
@@ -141,6 +144,7 @@ public:
         nodes_.assign(levels_.size(), 0);
         sample_.resize(model.full_level().stride);
         new_.resize(model.full_level().stride);
+        base_.resize(model.full_level().stride);  // a lower level's stride is at most the full one
     }
 
     PlanResult run() {
@@ -218,8 +222,8 @@ private:
             sample_uniform(m, rng_, x);
         } else {
             const LevelState<Checker>& B = *levels_[j - 1];
-            sample_fiber(model_.levels[B.setup.level], model_.levels[L.setup.level], m,
-                         B.tree.config(random_live(B.tree)), rng_, x);
+            const double* base = sample_fiber_base(B.tree, B.setup.metric, settings_.fiber_base, rng_, base_.data());
+            sample_fiber(model_.levels[B.setup.level], model_.levels[L.setup.level], m, base, rng_, x);
         }
         const std::int64_t near = L.index.nearest(x);
         if (near < 0) return;
@@ -236,16 +240,6 @@ private:
         L.index.insert(id);
         ++nodes_[j];
         if (!L.connected() && distance(m, y, L.setup.goal.data()) < kGoalTolerance) L.goal_node = id;
-    }
-
-    std::uint32_t random_live(const Tree& tree) {
-        for (int tries = 0; tries < 64; ++tries) {
-            const auto id = static_cast<std::uint32_t>(rng_.below(tree.size()));
-            if (!tree.dead(id)) return id;
-        }
-        for (std::uint32_t id = 0; id < tree.size(); ++id)
-            if (!tree.dead(id)) return id;
-        return 0;
     }
 
     // The full level just connected: re-check its tree path at the fine resolution. On failure
@@ -313,7 +307,7 @@ private:
     Rng rng_;
     std::vector<std::unique_ptr<LevelState<Checker>>> levels_;
     std::vector<std::uint64_t> nodes_;
-    std::vector<double> sample_, new_, raw_path_;
+    std::vector<double> sample_, new_, base_, raw_path_;
     std::vector<std::uint32_t> path_nodes_;
     std::unique_ptr<MotionValidator<FineChecker>> fine_motion_;
     std::uint64_t iterations_ = 0;

@@ -2,11 +2,14 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "engine/fiber.hpp"
+#include "engine/fiber_base.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/rng.hpp"
 #include "engine/space.hpp"
@@ -171,4 +174,102 @@ TEST_CASE("uniform samples stay in bounds, wrapped angles in [-pi, pi)") {
     }
     CHECK(lo < -3.0);
     CHECK(hi > 3.0);
+}
+
+namespace {
+
+// A random tree on `level`: node i > 0 hangs from a uniformly chosen earlier node; then one
+// subtree dies, as after a rejected path.
+qs::Tree random_tree(const qs::Level& level, const qs::Metric& m, int nodes, std::uint64_t seed) {
+    qs::Tree tree(level.stride, static_cast<std::size_t>(nodes));
+    qs::Rng rng(seed);
+    std::vector<double> q(level.stride);
+    for (int i = 0; i < nodes; ++i) {
+        qs::sample_uniform(m, rng, q.data());
+        tree.add(q.data(), i == 0 ? qs::kNoParent : static_cast<std::uint32_t>(rng.below(static_cast<std::uint64_t>(i))));
+    }
+    std::uint32_t victim = 1;
+    while (tree.parent(victim) == 0) ++victim;  // a subtree that is not the whole tree
+    tree.kill_subtree(victim, [](std::uint32_t) {});
+    return tree;
+}
+
+// The live tree edge parent(n) -> n that x lies on, found by distances adding up along the
+// geodesic and x being interpolate(parent, n, t) for t = d(parent, x) / d(parent, n); kNoParent
+// when x lies on none.
+std::uint32_t edge_holding(const qs::Tree& tree, const qs::Metric& m, const double* x) {
+    std::vector<double> y(m.stride());
+    for (std::uint32_t n = 1; n < tree.size(); ++n) {
+        if (tree.dead(n)) continue;
+        const double* a = tree.config(tree.parent(n));
+        const double* b = tree.config(n);
+        const double ab = qs::distance(m, a, b), ax = qs::distance(m, a, x), xb = qs::distance(m, x, b);
+        if (std::abs(ax + xb - ab) > 1e-9 * (1 + ab)) continue;
+        qs::interpolate(m, a, b, ax / ab, y.data());
+        bool same = true;
+        for (std::size_t i = 0; i < m.stride(); ++i) same &= std::abs(y[i] - x[i]) < 1e-9;
+        if (same) return n;
+    }
+    return qs::kNoParent;
+}
+
+}  // namespace
+
+TEST_CASE("fiber base: edge mode takes points on live tree edges, vertex mode live nodes; both repeat") {
+    // SE(3) x R^1 under the full snake (slerp and lerp), and SE(2) x R^1 (a wrapped angle).
+    const qs::Model spatial = qs::toy::spatial_snake(3, 0.3, {1});  // R3, SE3, SE3R1, full
+    const qs::Model planar = qs::toy::planar_snake(3, 0.3, {1});    // R2, SE2, SE2R1, full
+    for (const qs::Model* model : {&spatial, &planar}) {
+        const qs::Level& small = model->levels[2];
+        const qs::Level& large = model->full_level();
+        CAPTURE(qs::space_name(small));
+        const qs::Metric ms = qs::metric_for(small), ml = qs::metric_for(large);
+        const qs::Tree tree = random_tree(small, ms, 120, 5);
+        REQUIRE(tree.live() < tree.size());
+        std::vector<double> scratch(small.stride), x(large.stride), back(small.stride), base(small.stride);
+        std::vector<int> hits(tree.size(), 0);
+        qs::Rng rng(11), again(11);
+        for (int s = 0; s < 4000; ++s) {
+            const double* b = qs::sample_fiber_base(tree, ms, qs::FiberBase::Edge, rng, scratch.data());
+            REQUIRE(b == scratch.data());
+            base.assign(b, b + small.stride);
+            // What GrowQRRT does with it: compose with the fiber; the sample projects back onto the edge.
+            qs::sample_fiber(small, large, ml, b, rng, x.data());
+            qs::project(large, small, x.data(), back.data());
+            REQUIRE(back == base);
+            const std::uint32_t n = edge_holding(tree, ms, back.data());
+            REQUIRE(n != qs::kNoParent);
+            ++hits[n];
+            // The same seed draws the same bases, bit for bit.
+            const double* b2 = qs::sample_fiber_base(tree, ms, qs::FiberBase::Edge, again, scratch.data());
+            CHECK(std::equal(base.begin(), base.end(), b2));
+            qs::sample_fiber(small, large, ml, b2, again, x.data());
+        }
+        // Every live edge is drawn (about 35 times each), no dead one.
+        for (std::uint32_t n = 1; n < tree.size(); ++n) CHECK((tree.dead(n) ? hits[n] == 0 : hits[n] > 0));
+
+        qs::Rng vr(11), vr2(11);
+        for (int s = 0; s < 1000; ++s) {
+            const double* b = qs::sample_fiber_base(tree, ms, qs::FiberBase::Vertex, vr, scratch.data());
+            const auto id = static_cast<std::size_t>(b - tree.config(0)) / small.stride;
+            REQUIRE(id < tree.size());
+            CHECK(b == tree.config(static_cast<std::uint32_t>(id)));
+            CHECK_FALSE(tree.dead(static_cast<std::uint32_t>(id)));
+            CHECK(b == qs::sample_fiber_base(tree, ms, qs::FiberBase::Vertex, vr2, scratch.data()));
+        }
+
+        // A tree without an edge: the root.
+        qs::Tree root(small.stride, 1);
+        root.add(tree.config(0), qs::kNoParent);
+        CHECK(qs::sample_fiber_base(root, ms, qs::FiberBase::Edge, rng, scratch.data()) == root.config(0));
+    }
+}
+
+TEST_CASE("fiber base names") {
+    CHECK(qs::parse_fiber_base("vertex") == qs::FiberBase::Vertex);
+    CHECK(qs::parse_fiber_base("edge") == qs::FiberBase::Edge);
+    CHECK_FALSE(qs::parse_fiber_base("Edge").has_value());
+    CHECK_FALSE(qs::parse_fiber_base("").has_value());
+    CHECK(std::string(qs::to_string(qs::FiberBase::Edge)) == "edge");
+    CHECK(std::string(qs::to_string(qs::FiberBase::Vertex)) == "vertex");
 }

@@ -213,6 +213,25 @@ TEST_CASE("same model and seed give the same plan bit for bit; another seed anot
     CHECK(plan_hash(r1) == 1231507218574631412ULL);
 }
 
+TEST_CASE("edge fiber bases: solved, the same plan bit for bit per seed, another plan than vertex bases") {
+    const qs::Model m = arm_with_wall();
+    const qs::Sequence s = sequence_of(m, {0, 1, 2});
+    qs::Settings edge = m.problem.settings;
+    edge.fiber_base = qs::FiberBase::Edge;
+    qs::NativeChecker c1(m), c2(m), c3(m);
+    const auto r1 = qs::plan_qrrt(m, s, edge, c1);
+    const auto r2 = qs::plan_qrrt(m, s, edge, c2);
+    check_solution(m, r1);
+    CHECK(r1.path == r2.path);
+    CHECK(r1.iterations == r2.iterations);
+    CHECK(plan_hash(r1) == plan_hash(r2));
+    qs::Settings vertex = edge;
+    vertex.fiber_base = qs::FiberBase::Vertex;
+    CHECK(plan_hash(r1) != plan_hash(qs::plan_qrrt(m, s, vertex, c3)));
+    INFO("plan hash " << plan_hash(r1) << ", iterations " << r1.iterations);
+    CHECK(plan_hash(r1) == 11238941293114511763ULL);  // pinned like the vertex plan above
+}
+
 TEST_CASE("--no-simplify keeps the tree path") {
     const qs::Model m = arm_with_wall();
     qs::Settings s = m.problem.settings;

@@ -1,0 +1,31 @@
+#pragma once
+// The base of a fiber sample: where GrowQRRT on level k takes its point of level k-1.
+//   Vertex: a live node of tree k-1, uniformly (the paper's text, Algorithm 5).
+//   Edge:   a live non-root node n uniformly, then a uniform point u ~ U[0,1) along its tree
+//           edge parent(n) -> n (OMPL 1.5.2's QuotientSpaceGraph::sampleQuotient: a
+//           boost::random_edge and interpolate(from, to, s)); the root alone while the tree has
+//           no edge. The bases then cover the lower tree's edges, not only its finitely many
+//           vertices.
+// Both draw only from `rng`, so a seed still names one plan.
+#include <optional>
+#include <string_view>
+
+#include "engine/model.hpp"
+#include "engine/rng.hpp"
+#include "engine/space.hpp"
+#include "engine/tree.hpp"
+
+namespace qs {
+
+[[nodiscard]] const char* to_string(FiberBase base);
+// "vertex" or "edge"; nullopt otherwise.
+[[nodiscard]] std::optional<FiberBase> parse_fiber_base(std::string_view text);
+
+// A uniformly chosen live node of `tree` (its root when all others are dead).
+[[nodiscard]] std::uint32_t random_live(const Tree& tree, Rng& rng);
+
+// The base configuration (tree.stride() doubles): either a node's configuration in `tree`, or
+// `scratch` (tree.stride() doubles) holding the point on an edge. `m` is the tree level's metric.
+[[nodiscard]] const double* sample_fiber_base(const Tree& tree, const Metric& m, FiberBase mode, Rng& rng, double* scratch);
+
+}  // namespace qs
