@@ -1,5 +1,6 @@
 // The problem: start, goal, sequences and planner settings.
 #include "dsl/checker.hpp"
+#include "engine/fiber_base.hpp"
 
 namespace qs::dsl::check {
 
@@ -86,7 +87,8 @@ void Checker::problem(const Deferred& d) {
     std::vector<std::string_view> level_names;
     for (const Level& l : model_.levels) level_names.push_back(l.name);
     const std::vector<Kw> allowed = {Kw::Robot, Kw::Start, Kw::Goal, Kw::Sequence, Kw::Range, Kw::GoalBias,
-                                     Kw::Resolution, Kw::Time, Kw::Iterations, Kw::Seed, Kw::Simplify};
+                                     Kw::Resolution, Kw::Time, Kw::Iterations, Kw::Seed, Kw::Simplify,
+                                     Kw::FiberBase};
     const bool intact = clauses(t, *blk, [] { return std::string_view("the problem"); }, allowed, [&](Cursor& p, NodeId w) {
         const Kw k = t.word(w);
         if (k != Kw::Sequence) {
@@ -159,6 +161,19 @@ void Checker::problem(const Deferred& d) {
                 const auto v = integer(p, w, "the seed", 0, kMaxInteger);
                 if (v) s.seed = static_cast<std::uint64_t>(*v);
                 return v.has_value();
+            }
+            case Kw::FiberBase: {
+                // `vertex` and `edge` are ordinary names: reserving them would take two common
+                // words from every file.
+                const auto v = p.peek_kind() == NodeKind::Name ? parse_fiber_base(t.text_of(p.peek())) : std::nullopt;
+                if (!v) {
+                    error(p.done() ? item_span(p, w) : t.span(p.peek()), "expected `vertex` or `edge` after `fiber_base`",
+                          "vertex: a random node of the tree below (the paper); edge: a random point on one of its edges (OMPL 1.5)");
+                    return false;
+                }
+                p.next();
+                s.fiber_base = *v;
+                return true;
             }
             default: {
                 const Kw v = p.peek_word();

@@ -231,6 +231,7 @@ TEST_CASE("narrow passage: levels, bodies, bounds and start in the documented la
     CHECK(m.problem.settings.range == 0);
     CHECK(m.problem.settings.iteration_limit == 0);
     CHECK(m.problem.settings.simplify);
+    CHECK(m.problem.settings.fiber_base == qs::FiberBase::Vertex);
     REQUIRE(m.constants.size() == 1);
     CHECK(m.constants[0].name == "alpha");
 }
@@ -332,6 +333,7 @@ problem {
   goal (1.5, 0, 0, 0, 0, 0, 0)
   time 250 ms
   goal_bias 0.1
+  fiber_base edge
 }
 )");
     REQUIRE(m.levels.size() == 2);
@@ -350,6 +352,7 @@ problem {
     CHECK(m.problem.start[7] == doctest::Approx(4 - 2 * kPi));  // continuous joints wrap
     CHECK(m.problem.settings.time_limit == doctest::Approx(0.25));
     CHECK(m.problem.settings.goal_bias == 0.1);
+    CHECK(m.problem.settings.fiber_base == qs::FiberBase::Edge);
     // A capsule from P to Q: centred, local x along the segment.
     CHECK(m.obstacles.capsule_half_length[0] == doctest::Approx(1));
     CHECK(m.obstacles.capsule_pose[0].pos.z == doctest::Approx(0));

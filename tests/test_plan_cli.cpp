@@ -222,6 +222,29 @@ TEST_CASE("bad input exits 2 with a clear message") {
     CHECK(run(broken).status == 2);
     CHECK(run(qs + " --checker gpu").status == 2);
     CHECK(run(qs + " --seed minus-one").status == 2);
+    Run f = run(qs + " --fiber-base edges");
+    CHECK(f.status == 2);
+    CHECK(f.out.find("--fiber-base is vertex or edge") != std::string::npos);
+}
+
+TEST_CASE("--fiber-base: recorded, overrides the file's fiber_base, the same path per seed") {
+    const std::string qs = write("arm.qs", kArm);
+    std::string edge_text = kArm;
+    edge_text.replace(edge_text.rfind('}'), 1, "  fiber_base edge\n}");
+    const std::string qs_edge = write("arm_edge.qs", edge_text);
+    const std::string a = (scratch() / "fa.json").string(), b = (scratch() / "fb.json").string(),
+                      c = (scratch() / "fc.json").string();
+    REQUIRE(run(qs + " --out " + a + " --seed 3 --fiber-base edge").status == 0);
+    REQUIRE(run(qs_edge + " --out " + b + " --seed 3").status == 0);
+    REQUIRE(run(qs_edge + " --out " + c + " --seed 3 --fiber-base vertex").status == 0);
+    const auto ja = read_json(a), jb = read_json(b), jc = read_json(c);
+    CHECK(ja["fiber_base"] == "edge");
+    CHECK(jb["fiber_base"] == "edge");
+    CHECK(jc["fiber_base"] == "vertex");
+    CHECK(ja["path"] == jb["path"]);
+    CHECK(ja["iterations"] == jb["iterations"]);
+    CHECK(ja["iterations"] != jc["iterations"]);  // deterministic: these two plans differ
+    CHECK(run("verify " + qs + " " + a).status == 0);
 }
 
 TEST_CASE("not solved within the limits: exit 1, the file says so") {

@@ -21,6 +21,7 @@
 #include "dsl/frontend.hpp"
 #include "engine/atomic_file.hpp"
 #include "engine/collision.hpp"
+#include "engine/fiber_base.hpp"
 #include "tools/bench/enumerate.hpp"
 #include "tools/bench/execute.hpp"
 #include "tools/bench/jsonl.hpp"
@@ -53,6 +54,7 @@ constexpr const char* kUsage =
     "  --sweep NAME=V1,V2,...|NAME=START:STOP:STEP   sweep a `let` constant (repeatable: product)\n"
     "  --set NAME=VALUE      override a `let` constant for every run\n"
     "  --checker native|fcl  the planning checker (default native; FCL always re-checks paths)\n"
+    "  --fiber-base vertex|edge   where QRRT takes a fiber's base on the level below (default: the file's)\n"
     "  --no-simplify         do not shortcut paths\n"
     "  --jobs N              parallel runs (default: all cores)\n"
     "  --shard I/N           run only the runs whose index % N == I-1 (1-based I)\n"
@@ -74,6 +76,7 @@ struct Options {
     std::vector<Sweep> sweeps;
     std::vector<Override> sets;
     bool fcl = false;
+    std::optional<FiberBase> fiber_base;
     bool no_simplify = false;
     unsigned jobs = 0;
     Shard shard;
@@ -157,6 +160,9 @@ Expected<Options, std::string> parse(Args args) {
             if (t == "fcl") o.fcl = true;
             else if (t == "native") o.fcl = false;
             else return bad("native or fcl");
+        } else if (a == "--fiber-base") {
+            o.fiber_base = parse_fiber_base(t);
+            if (!o.fiber_base) return bad("vertex or edge");
         } else if (a == "--jobs") {
             unsigned n = 0;
             if (!parse_whole(t, n) || n < 1) return bad("a whole number >= 1");
@@ -210,7 +216,7 @@ json identity(const Options& o, std::uint64_t runs_total, std::uint64_t base_see
     for (const Sweep& s : o.sweeps) sweeps.push_back({{"name", s.name}, {"values", s.values}});
     json sets = json::array();
     for (const Override& s : o.sets) sets.push_back({{"name", s.name}, {"value", s.value}});
-    return {{"format", "qsplan-bench 1"},
+    json id = {{"format", "qsplan-bench 1"},
             {"file_stem", fs::path(o.file).stem().string()},
             {"file_hash", hash_file(o.file)},
             {"sets", sets},
@@ -224,6 +230,9 @@ json identity(const Options& o, std::uint64_t runs_total, std::uint64_t base_see
             {"simplify", !o.no_simplify},
             {"vs_ompl", o.vs_ompl ? o.ompl_planner : std::string()},
             {"runs_total", runs_total}};
+    // Only when given, so that benches logged before the option existed still resume.
+    if (o.fiber_base) id["fiber_base"] = to_string(*o.fiber_base);
+    return id;
 }
 
 std::string setup_text(const json& id, const std::string& file) {
@@ -408,6 +417,7 @@ int bench(Args args) {
         if (o.time) p.settings.time_limit = *o.time;
         if (o.iterations) p.settings.iteration_limit = *o.iterations;
         if (o.no_simplify) p.settings.simplify = false;
+        if (o.fiber_base) p.settings.fiber_base = *o.fiber_base;
         {
             NativeChecker checker(*model);
             const std::size_t full = model->levels.size() - 1;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "dsl/frontend.hpp"
+#include "engine/fiber_base.hpp"
 #include "tools/qsplan/commands.hpp"
 
 namespace qs::cli {
@@ -80,7 +81,7 @@ std::string summary(const Model& m) {
     const Settings& st = m.problem.settings;
     out += "settings: range " + num(st.range) + ", goal_bias " + num(st.goal_bias) + ", resolution " + num(st.resolution) +
            ", time " + num(st.time_limit) + " s, iterations " + std::to_string(st.iteration_limit) + ", seed " +
-           std::to_string(st.seed) + ", simplify " + (st.simplify ? "on" : "off") + "\n";
+           std::to_string(st.seed) + ", simplify " + (st.simplify ? "on" : "off") + ", fiber_base " + to_string(st.fiber_base) + "\n";
     return out;
 }
 

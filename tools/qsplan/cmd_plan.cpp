@@ -1,5 +1,5 @@
 // qsplan FILE.qs [--out PATH.json] [--seed N] [--time S] [--iterations N] [--sequence NAME]
-//                [--checker native|fcl] [--no-simplify] [--set NAME=VALUE]...
+//                [--checker native|fcl] [--fiber-base vertex|edge] [--no-simplify] [--set NAME=VALUE]...
 // Compiles the file, checks start and goal, plans with QRRT, prints a summary and writes the
 // result as JSON (whole or not at all). Exit 0 solved, 1 not solved within the limits, 2 bad
 // input, 130 interrupted (SIGINT/SIGTERM; no output file then).
@@ -17,6 +17,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/collision.hpp"
 #include "engine/fcl_checker.hpp"
+#include "engine/fiber_base.hpp"
 #include "engine/qrrt.hpp"
 #include "engine/space.hpp"
 #include "tools/qsplan/commands.hpp"
@@ -30,7 +31,8 @@ namespace {
 int usage_error(const std::string& message) {
     std::fprintf(stderr, "qsplan: %s\n", message.c_str());
     std::fputs("usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N]\n"
-               "                      [--sequence NAME] [--checker native|fcl] [--no-simplify] [--set NAME=VALUE]...\n",
+               "                      [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]\n"
+               "                      [--no-simplify] [--set NAME=VALUE]...\n",
                stderr);
     return 2;
 }
@@ -47,6 +49,7 @@ struct PlanArgs {
     std::string file, out, sequence, checker = "native";
     std::optional<std::uint64_t> seed, iterations;
     std::optional<double> time;
+    std::optional<FiberBase> fiber_base;
     bool no_simplify = false;
     std::vector<Override> overrides;
 };
@@ -60,7 +63,7 @@ std::string parse_args(Args args, PlanArgs& a) {
             return args[++i];
         };
         if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
-            arg == "--checker" || arg == "--set") {
+            arg == "--checker" || arg == "--fiber-base" || arg == "--set") {
             const auto v = value();
             if (!v) return std::string(arg) + " needs a value";
             if (arg == "--out") {
@@ -80,6 +83,9 @@ std::string parse_args(Args args, PlanArgs& a) {
             } else if (arg == "--checker") {
                 if (*v != "native" && *v != "fcl") return "--checker is native or fcl, not '" + std::string(*v) + "'";
                 a.checker = std::string(*v);
+            } else if (arg == "--fiber-base") {
+                a.fiber_base = parse_fiber_base(*v);
+                if (!a.fiber_base) return "--fiber-base is vertex or edge, not '" + std::string(*v) + "'";
             } else {
                 auto o = parse_override(*v);
                 if (!o) return "--set " + std::string(*v) + ": " + o.error();
@@ -138,6 +144,7 @@ std::string result_json(const Model& m, const Sequence& seq, const Settings& st,
         {"iterations", r.iterations},
         {"seed", st.seed},
         {"checker", a.checker},
+        {"fiber_base", to_string(st.fiber_base)},
         {"resolution", st.resolution},
         {"overrides", overrides},
         {"levels", levels},
@@ -206,6 +213,7 @@ int plan(Args args) {
     if (a.time) st.time_limit = *a.time;
     if (a.iterations) st.iteration_limit = *a.iterations;
     if (a.no_simplify) st.simplify = false;
+    if (a.fiber_base) st.fiber_base = *a.fiber_base;
 
     if (model.problem.sequences.empty()) {
         std::fprintf(stderr, "qsplan: %s has no sequence to plan with\n", a.file.c_str());
