@@ -168,7 +168,7 @@ void Checker::problem(const Deferred& d) {
                 const auto v = p.peek_kind() == NodeKind::Name ? parse_fiber_base(t.text_of(p.peek())) : std::nullopt;
                 if (!v) {
                     error(p.done() ? item_span(p, w) : t.span(p.peek()), "expected `vertex` or `edge` after `fiber_base`",
-                          "vertex: a random node of the tree below (the paper); edge: a random point on one of its edges (OMPL 1.5)");
+                          "vertex: a random node of the tree below (the paper); edge: a random point on one of its edges");
                     return false;
                 }
                 p.next();

@@ -1,11 +1,12 @@
 #pragma once
 // The base of a fiber sample: where GrowQRRT on level k takes its point of level k-1.
-//   Vertex: a live node of tree k-1, uniformly (the paper's text, Algorithm 5).
+//   Vertex: a live node of tree k-1, uniformly (the paper's text, Algorithm 5, and OMPL 1.5.2's
+//           QRRT: QRRTImpl::sampleQuotient overrides its base class with boost::random_vertex).
 //   Edge:   a live non-root node n uniformly, then a uniform point u ~ U[0,1) along its tree
-//           edge parent(n) -> n (OMPL 1.5.2's QuotientSpaceGraph::sampleQuotient: a
-//           boost::random_edge and interpolate(from, to, s)); the root alone while the tree has
-//           no edge. The bases then cover the lower tree's edges, not only its finitely many
-//           vertices.
+//           edge parent(n) -> n, as OMPL 1.5.2's QuotientSpaceGraph::sampleQuotient does for the
+//           graphs that do not override it (boost::random_edge, interpolate(from, to, s)); the
+//           root alone while the tree has no edge. The bases then cover the lower tree's edges,
+//           not only its finitely many vertices.
 // Both draw only from `rng`, so a seed still names one plan.
 #include <optional>
 #include <string_view>

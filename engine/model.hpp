@@ -102,8 +102,8 @@ struct SelfPairs {
 };
 
 // Where GrowQRRT takes the base of a fiber sample on the level below (engine/fiber_base.hpp):
-// a random vertex of its tree (the paper's text) or a uniform point on a random tree edge
-// (OMPL 1.5's QuotientSpaceGraph::sampleQuotient).
+// a random vertex of its tree (the paper's text and OMPL 1.5.2's QRRT) or a uniform point on a
+// random tree edge (OMPL 1.5.2's QuotientSpaceGraph::sampleQuotient, which its QRRT overrides).
 enum class FiberBase : std::uint8_t { Vertex, Edge };
 
 // Planner settings; every default is documented in docs/qs-language.md.

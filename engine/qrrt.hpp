@@ -5,7 +5,8 @@
 // fewest nodes (priority 1/(N+1)). Level 1 samples its space uniformly; level k samples a base
 // point of tree k-1 composed with a uniform sample of the fiber X_k / X_{k-1}. K = 1 is RRT.
 // The base point (Settings::fiber_base, engine/fiber_base.hpp): a random vertex, as the paper's
-// text says, or a uniform point on a random edge, as OMPL 1.5's QRRT does.
+// text and OMPL 1.5.2's QRRT (QRRTImpl::sampleQuotient) do, or a uniform point on a random edge,
+// as OMPL's QuotientSpaceGraph::sampleQuotient does where a planner does not override it.
 //
 // Connection: as in the paper's OMPL implementation (QRRTImpl::grow with a GoalState), a level
 // is connected when a node added by Connect equals its goal, which happens through the
