@@ -73,7 +73,10 @@ quotients iiwa {
 problem {
   start (0, 90 deg, 0, 0, 0, 0, 0)
   goal  (-90 deg, 90 deg, 0, 0, 0, 0, 0)
-  sequence QRRT_1_3_5_7 = R1 R3 R5 iiwa   # the best measured median (EXPERIMENTS.md, Scene calibration)
+  # The best measured over all 32 sequences (EXPERIMENTS.md, 5.1 KUKA): the arm without its
+  # wrist (R4, R5) decides; 19 of 20 seeds within 20 s, median 0.033 s, plain RRT 14 of 20.
+  sequence QRRT_3_4_5_7 = R3 R4 R5 iiwa
+  sequence QRRT_1_3_5_7 = R1 R3 R5 iiwa   # the best of the first calibration's five (5 seeds)
   sequence trivial = iiwa                 # plain RRT
   sequence QRRT_5_7 = R5 iiwa
   sequence QRRT_4_7 = R4 iiwa

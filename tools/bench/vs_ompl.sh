@@ -48,8 +48,8 @@ planar_arm_6 even 5
 planar_arm_7 even 5
 planar_arm_8 odd 10
 planar_snake QRRT_2_7 10
-kuka_iiwa QRRT_1_3_5_7 10
-spatial_snake QRRT_3_6_8_10 5"
+kuka_iiwa QRRT_3_4_5_7 10
+spatial_snake QRRT_6_10 10"
 ((${#scenes[@]})) || mapfile -t scenes < <(cut -d' ' -f1 <<< "$table")
 
 mkdir -p "$out"

@@ -9,7 +9,7 @@ shift $(( $# < 4 ? $# : 4 ))
 # robot file and its best sequence, as measured (EXPERIMENTS.md, Scene calibration)
 declare -A best=(
   [planar_arm_5]=even [planar_arm_6]=even [planar_arm_7]=even [planar_arm_8]=odd
-  [planar_snake]=QRRT_2_7 [kuka_iiwa]=QRRT_1_3_5_7 [spatial_snake]=QRRT_6_10
+  [planar_snake]=QRRT_2_7 [kuka_iiwa]=QRRT_3_4_5_7 [spatial_snake]=QRRT_6_10
   [narrow_passage]=QRRT_24 )
 declare -A rrt=( [narrow_passage]=QRRT_4 )
 robots=("$@")
