@@ -1,4 +1,4 @@
-# The narrow passage of the paper's section 5.2 (figure 9): a 4-dof planar robot, SE(2) x R^1,
+# The narrow passage of the paper's section 5.2 (its last two figures): a 4-dof planar robot, SE(2) x R^1,
 # a disk of radius 0.1 carrying one link, has to pass a wall through an opening of width 2 alpha.
 # The disk fits whenever alpha >= 0.1. What makes it hard: in the full space the opening is a
 # thin slab (x, y, theta and the joint must all line up while the disk is inside the wall), so

@@ -1,5 +1,5 @@
 # A free-floating spatial snake, SE(3) x R^4 (10 dof), through a twisted pipe: the paper's
-# section 5.1 "Free-Floating Spatial" robot (figures 10 and 11). Its head is a capsule (0.2 m,
+# section 5.1 "Free-Floating Spatial" robot (figures 9 and 10). Its head is a capsule (0.2 m,
 # radius 0.06) free in space; four links (capsules 0.1 m, radius 0.05, joints 0.14 m apart) follow
 # on revolute joints (+-90 deg) about y, z, y, z, so the body can bend both ways. The whole snake
 # is 0.93 m long; it starts and ends stretched along +x, so it goes through tail first.
@@ -18,7 +18,7 @@
 # with a 0.2 m helix (the previous calibration) was solved by no sequence within 15-40 s, and an
 # explicit small range (`--set step=0.4`) made plain RRT as fast as any QRRT sequence.
 #
-# Projections (figure 10): R3 (a sphere of radius 0.06 in the head), SE3 (the head alone), SE3R2
+# Projections (figure 9): R3 (a sphere of radius 0.06 in the head), SE3 (the head alone), SE3R2
 # (the head and two links): 2^3 = 8 sequences.
 include "scenes/twisted_pipe.qs"
 
