@@ -18,6 +18,10 @@ target_link_libraries(qs_test_support PUBLIC qs_engine)
 qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_engine qs_test_support LABEL unit)
 qs_test(test_collision SOURCES test_collision.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
 qs_test(test_simd SOURCES test_simd.cpp LIBS qs_engine qs_dsl qs_test_support LABEL unit)
+# The lane path's wide translation units may define nothing but their entry points (a weak
+# inline copy built with AVX could replace the plain one program-wide).
+add_test(NAME lanes_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols_test.sh $<TARGET_FILE:qs_engine>)
+set_tests_properties(lanes_symbols PROPERTIES LABELS unit)
 qs_test(test_differential SOURCES test_differential.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
 
 qs_test(test_nearest SOURCES test_nearest.cpp LIBS qs_engine LABEL unit)
