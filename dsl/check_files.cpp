@@ -211,6 +211,16 @@ std::string Checker::describe_item(const Tree& t, NodeId n) {
     }
 }
 
+void Checker::expected_one_of(const Cursor& c, NodeId word, std::string_view what,
+                              const std::vector<std::string_view>& words, std::string help) {
+    const Tree& t = *c.t;
+    if (help.empty() && c.peek_kind() == NodeKind::Name) help = did_you_mean(t.text_of(c.peek()), words);
+    error(c.done() ? item_span(c, word) : t.span(c.peek()),
+          "expected " + std::string(what) + " (" + join_words(words) + ")" +
+              (c.done() ? "" : ", found " + describe_item(t, c.peek())),
+          help);
+}
+
 bool Checker::end_of(Cursor& c, std::string_view what) {
     if (c.done()) return true;
     const NodeId n = c.peek();

@@ -8,12 +8,10 @@ bool Checker::body(Cursor& c, NodeId word, std::vector<BodyDesc>& out) {
     const Kw shape = c.peek_word();
     const Kw round = plane_ ? Kw::Disk : Kw::Sphere;
     if (shape != Kw::Capsule && shape != Kw::Box && shape != round) {
-        const std::vector<std::string_view> words = {"capsule", "box", text(round)};
-        std::string help = c.peek_kind() == NodeKind::Name ? did_you_mean(t.text_of(c.peek()), words) : "";
+        std::string help;
         if (!c.done() && (c.peek_word() == Kw::Disk || c.peek_word() == Kw::Sphere))
             help = plane_ ? "in the plane a round body is a `disk`" : "in space a round body is a `sphere`";
-        error(c.done() ? item_span(c, word) : t.span(c.peek()),
-              "expected a body shape (" + join_words(words) + ")" + (c.done() ? "" : ", found " + describe_item(t, c.peek())), help);
+        expected_one_of(c, word, "a body shape", {"capsule", "box", text(round)}, std::move(help));
         return false;
     }
     const NodeId shape_node = c.next();
@@ -161,10 +159,7 @@ bool Checker::joint(Cursor& c, NodeId word, LinkDesc& l) {
     const Tree& t = *c.t;
     const Kw k = c.peek_word();
     if (k != Kw::Revolute && k != Kw::Continuous && k != Kw::Fixed) {
-        const std::vector<std::string_view> words = {"revolute", "continuous", "fixed"};
-        error(c.done() ? item_span(c, word) : t.span(c.peek()),
-              "expected a joint kind (" + join_words(words) + ")" + (c.done() ? "" : ", found " + describe_item(t, c.peek())),
-              c.peek_kind() == NodeKind::Name ? did_you_mean(t.text_of(c.peek()), words) : "");
+        expected_one_of(c, word, "a joint kind", {"revolute", "continuous", "fixed"});
         return false;
     }
     const NodeId kn = c.next();
@@ -343,10 +338,7 @@ bool Checker::base(Cursor& c, NodeId word) {
     const Tree& t = *c.t;
     const Kw k = c.peek_word();
     if (k != Kw::Fixed && k != Kw::Planar && k != Kw::Spatial) {
-        const std::vector<std::string_view> words = {"fixed", "planar", "spatial"};
-        error(c.done() ? item_span(c, word) : t.span(c.peek()),
-              "expected a base kind (" + join_words(words) + ")" + (c.done() ? "" : ", found " + describe_item(t, c.peek())),
-              c.peek_kind() == NodeKind::Name ? did_you_mean(t.text_of(c.peek()), words) : "");
+        expected_one_of(c, word, "a base kind", {"fixed", "planar", "spatial"});
         return false;
     }
     const NodeId kn = c.next();

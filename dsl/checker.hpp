@@ -232,6 +232,12 @@ private:
 
     static std::string describe_item(const Tree& t, NodeId n);
 
+    // "expected WHAT (a, b or c), found X" at the next item, or just after `word` when the
+    // statement ends there; the help, when none is given, suggests the nearest of `words` to a
+    // misspelt name.
+    void expected_one_of(const Cursor& c, NodeId word, std::string_view what,
+                         const std::vector<std::string_view>& words, std::string help = {});
+
     // The statement must end here.
     bool end_of(Cursor& c, std::string_view what);
 

@@ -220,7 +220,6 @@ struct Kernel {
         if (s.has_joints) total += std::sqrt(sj);
         return total;
     }
-
 };
 
 // Any other metric: per-block loops over the coordinates' kinds.
@@ -753,7 +752,6 @@ struct JointsFloat {
     }
 };
 
-
 // A leaf's live nodes, each offered with its distance: dist(p) for p the node's stride doubles.
 template <class Dist>
 void scan_points(const LeafView& v, std::size_t stride, Best& best, const Dist& dist) {
@@ -850,7 +848,6 @@ std::int64_t NearestIndex::search(const K& kernel, const double* q) const {
         }
     }
 }
-
 
 std::int64_t NearestIndex::nearest(const double* q) const {
     if (root_ == kNone || size() == 0) return -1;
