@@ -1,6 +1,7 @@
 // The problem: start, goal, sequences and planner settings.
 #include "dsl/checker.hpp"
 #include "engine/fiber_base.hpp"
+#include "engine/motion.hpp"
 
 namespace qs::dsl::check {
 
@@ -88,7 +89,19 @@ void Checker::problem(const Deferred& d) {
     for (const Level& l : model_.levels) level_names.push_back(l.name);
     const std::vector<Kw> allowed = {Kw::Robot, Kw::Start, Kw::Goal, Kw::Sequence, Kw::Range, Kw::GoalBias,
                                      Kw::Resolution, Kw::Time, Kw::Iterations, Kw::Seed, Kw::Simplify,
-                                     Kw::FiberBase};
+                                     Kw::FiberBase, Kw::Extend};
+    // A setting whose value is one of a few names, read by `parse`.
+    const auto named_value = [&](Cursor& p, NodeId w, auto parse, auto& target, const std::string& message,
+                                 const std::string& help) {
+        const auto v = p.peek_kind() == NodeKind::Name ? parse(t.text_of(p.peek())) : std::nullopt;
+        if (!v) {
+            error(p.done() ? item_span(p, w) : t.span(p.peek()), message, help);
+            return false;
+        }
+        p.next();
+        target = *v;
+        return true;
+    };
     const bool intact = clauses(t, *blk, [] { return std::string_view("the problem"); }, allowed, [&](Cursor& p, NodeId w) {
         const Kw k = t.word(w);
         if (k != Kw::Sequence) {
@@ -162,19 +175,14 @@ void Checker::problem(const Deferred& d) {
                 if (v) s.seed = static_cast<std::uint64_t>(*v);
                 return v.has_value();
             }
-            case Kw::FiberBase: {
-                // `vertex` and `edge` are ordinary names: reserving them would take two common
-                // words from every file.
-                const auto v = p.peek_kind() == NodeKind::Name ? parse_fiber_base(t.text_of(p.peek())) : std::nullopt;
-                if (!v) {
-                    error(p.done() ? item_span(p, w) : t.span(p.peek()), "expected `vertex` or `edge` after `fiber_base`",
-                          "vertex: a random node of the tree below (the paper); edge: a random point on one of its edges");
-                    return false;
-                }
-                p.next();
-                s.fiber_base = *v;
-                return true;
-            }
+            // The values are ordinary names (`vertex`, `edge`, `whole`, `partial`): reserving
+            // them would take common words from every file.
+            case Kw::FiberBase:
+                return named_value(p, w, parse_fiber_base, s.fiber_base, "expected `vertex` or `edge` after `fiber_base`",
+                                   "vertex: a random node of the tree below (the paper); edge: a random point on one of its edges");
+            case Kw::Extend:
+                return named_value(p, w, parse_extend, s.extend, "expected `whole` or `partial` after `extend`",
+                                   "whole: keep a step only when all of it is free (the paper); partial: keep its free part");
             default: {
                 const Kw v = p.peek_word();
                 if (v != Kw::On && v != Kw::Off) {

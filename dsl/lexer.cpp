@@ -53,7 +53,7 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 // Keyword hash: collision-free over kKeywords (checked below at compile time).
 constexpr std::size_t keyword_hash(std::size_t len, unsigned char first, unsigned char last) {
-    return (len * 7 + first + last * 30u) & 255u;
+    return (len * 19 + first + last * 10u) & 255u;
 }
 
 constexpr std::array<std::uint8_t, 256> make_keyword_slots() {

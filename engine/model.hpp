@@ -106,6 +106,11 @@ struct SelfPairs {
 // random tree edge (OMPL 1.5.2's QuotientSpaceGraph::sampleQuotient, which its QRRT overrides).
 enum class FiberBase : std::uint8_t { Vertex, Edge };
 
+// What Connect keeps of a step towards a sample (engine/motion.hpp): the whole step only when all
+// of it is free (the paper, OMPL's RRT and QRRT), or else the free part up to the first colliding
+// state (an "extend until collision" variant the paper does not use; opt-in).
+enum class Extend : std::uint8_t { Whole, Partial };
+
 // Planner settings; every default is documented in docs/qs-language.md.
 struct Settings {
     double range = 0;            // max step of Connect; 0: 0.2 x each level's extent
@@ -116,6 +121,7 @@ struct Settings {
     std::uint64_t seed = 1;
     bool simplify = true;        // shortcut the final path
     FiberBase fiber_base = FiberBase::Vertex;
+    Extend extend = Extend::Whole;
 };
 
 struct Sequence {

@@ -11,7 +11,10 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
+
+#include "engine/model.hpp"
 
 #include "engine/space.hpp"
 
@@ -26,6 +29,14 @@ inline constexpr double kFineFactor = 10;
     const double n = std::ceil(distance / step);
     if (!(n >= 1)) return 1;  // also catches NaN
     return n > 1.0e9 ? 1000000000U : static_cast<std::uint32_t>(n);
+}
+
+[[nodiscard]] inline const char* to_string(Extend extend) { return extend == Extend::Partial ? "partial" : "whole"; }
+// "whole" or "partial"; nullopt otherwise.
+[[nodiscard]] inline std::optional<Extend> parse_extend(std::string_view text) {
+    if (text == "whole") return Extend::Whole;
+    if (text == "partial") return Extend::Partial;
+    return std::nullopt;
 }
 
 template <class Checker>
@@ -62,6 +73,27 @@ public:
                 }
         }
         return flush(checker);
+    }
+
+    // For Extend::Partial: how many of the edge's states, in order from a, are free before the
+    // first colliding one (n, which `segments` receives, when the whole edge is free). The
+    // states are those valid() checks, so `== segments` is exactly valid()'s verdict.
+    [[nodiscard]] std::uint32_t free_prefix(Checker& checker, const double* a, const double* b, std::uint32_t& segments) {
+        const std::uint32_t n = edge_segments(distance(*metric_, a, b), step_);
+        segments = n;
+        const std::size_t stride = metric_->stride();
+        std::uint32_t batch = 2;
+        for (std::uint32_t i = 1; i <= n;) {
+            const std::uint32_t count = std::min(batch, n - i + 1);
+            for (std::uint32_t c = 0; c < count; ++c)
+                interpolate(*metric_, a, b, static_cast<double>(i + c) / static_cast<double>(n), scratch_.data() + c * stride);
+            states_ += count;
+            const std::int64_t hit = checker.first_collision(level_, std::span<const double>(scratch_.data(), count * stride));
+            if (hit >= 0) return i - 1 + static_cast<std::uint32_t>(hit);
+            i += count;
+            batch = std::min(kMaxBatch, batch * 2);
+        }
+        return n;
     }
 
 private:

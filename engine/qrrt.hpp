@@ -11,7 +11,9 @@
 // Connection: as in the paper's OMPL implementation (QRRTImpl::grow with a GoalState), a level
 // is connected when a node added by Connect equals its goal, which happens through the
 // goal-biased sample when the goal lies within `range` of the tree. No extra "try the goal from
-// every new node" step: that would make the comparison with OMPL's QRRT unfair.
+// every new node" step: that would make the comparison with OMPL's QRRT unfair. A blocked step
+// keeps nothing (Settings::extend Whole, as the paper and OMPL) unless Extend::Partial is asked
+// for: then it keeps its free part up to the first colliding state.
 //
 // Path safety: `qsplan verify` re-checks a path at resolution / 10 with FCL. When the full level
 // connects, each edge of its tree path is re-validated at resolution / 10 by the fine checker;
@@ -146,6 +148,7 @@ public:
         sample_.resize(model.full_level().stride);
         new_.resize(model.full_level().stride);
         base_.resize(model.full_level().stride);  // a lower level's stride is at most the full one
+        prefix_.resize(model.full_level().stride);
     }
 
     PlanResult run() {
@@ -236,11 +239,25 @@ private:
             interpolate(m, qn, x, L.setup.range / d, y);
         else
             std::copy(x, x + stride, y);
-        if (!L.motion.valid(checker_, qn, y)) return;
+        if (settings_.extend == Extend::Partial ? !extend_partial(L, qn, y) : !L.motion.valid(checker_, qn, y)) return;
         const std::uint32_t id = L.tree.add(y, static_cast<std::uint32_t>(near));
         L.index.insert(id);
         ++nodes_[j];
         if (!L.connected() && distance(m, y, L.setup.goal.data()) < kGoalTolerance) L.goal_node = id;
+    }
+
+    // Extend::Partial: when the step qn -> y is blocked, y becomes its last free state before
+    // the first colliding one; that shorter edge is then validated as every edge is, since its
+    // own states (at its own subdivision) are not the ones just checked. False: nothing to keep.
+    bool extend_partial(LevelState<Checker>& L, const double* qn, double* y) {
+        const Metric& m = L.setup.metric;
+        std::uint32_t n = 0;
+        const std::uint32_t free = L.motion.free_prefix(checker_, qn, y, n);
+        if (free == n) return true;
+        if (free == 0) return false;
+        interpolate(m, qn, y, static_cast<double>(free) / static_cast<double>(n), prefix_.data());
+        std::copy(prefix_.begin(), prefix_.begin() + static_cast<std::ptrdiff_t>(m.stride()), y);
+        return L.motion.valid(checker_, qn, y);
     }
 
     // The full level just connected: re-check its tree path at the fine resolution. On failure
@@ -308,7 +325,7 @@ private:
     Rng rng_;
     std::vector<std::unique_ptr<LevelState<Checker>>> levels_;
     std::vector<std::uint64_t> nodes_;
-    std::vector<double> sample_, new_, base_, raw_path_;
+    std::vector<double> sample_, new_, base_, prefix_, raw_path_;
     std::vector<std::uint32_t> path_nodes_;
     std::unique_ptr<MotionValidator<FineChecker>> fine_motion_;
     std::uint64_t iterations_ = 0;

@@ -232,6 +232,7 @@ TEST_CASE("narrow passage: levels, bodies, bounds and start in the documented la
     CHECK(m.problem.settings.iteration_limit == 0);
     CHECK(m.problem.settings.simplify);
     CHECK(m.problem.settings.fiber_base == qs::FiberBase::Vertex);
+    CHECK(m.problem.settings.extend == qs::Extend::Whole);
     REQUIRE(m.constants.size() == 1);
     CHECK(m.constants[0].name == "alpha");
 }
@@ -334,6 +335,7 @@ problem {
   time 250 ms
   goal_bias 0.1
   fiber_base edge
+  extend partial
 }
 )");
     REQUIRE(m.levels.size() == 2);
@@ -353,6 +355,7 @@ problem {
     CHECK(m.problem.settings.time_limit == doctest::Approx(0.25));
     CHECK(m.problem.settings.goal_bias == 0.1);
     CHECK(m.problem.settings.fiber_base == qs::FiberBase::Edge);
+    CHECK(m.problem.settings.extend == qs::Extend::Partial);
     // A capsule from P to Q: centred, local x along the segment.
     CHECK(m.obstacles.capsule_half_length[0] == doctest::Approx(1));
     CHECK(m.obstacles.capsule_pose[0].pos.z == doctest::Approx(0));

@@ -105,6 +105,40 @@ TEST_CASE("a thin band in the middle of a long edge is found after a few states"
     CHECK(state[0] == doctest::Approx(0.73));
 }
 
+TEST_CASE("free_prefix: the free states in order before the first colliding one, as valid() decides") {
+    qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 2, {});
+    const qs::Metric m = qs::metric_for(arm.full_level());
+    const double step = 0.01;
+    const double a[2] = {0, 0.3}, b[2] = {1, 0.3};
+    qs::MotionValidator<BandChecker> motion(m, 0, step);
+    BandChecker band = middle_band(step);
+    band.lo = 0.731 - 0.6 * step;
+    band.hi = 0.731 + 0.6 * step;
+    std::uint32_t n = 0;
+    const std::uint32_t free = motion.free_prefix(band, a, b, n);
+    CHECK(n == 100);
+    // In order along the edge, nothing past the first hit, batched.
+    REQUIRE(band.seen.size() == free + 1);
+    CHECK(std::is_sorted(band.seen.begin(), band.seen.end()));
+    CHECK(band.seen.back() >= band.lo);
+    CHECK(band.calls < band.seen.size());
+    std::uint32_t segments = 0;
+    std::vector<double> state;
+    CHECK(free + 1 == qs::first_colliding_state(band, m, 0, a, b, step, segments, state));
+    // A free edge: every state, n of n, exactly as valid().
+    BandChecker clear;
+    clear.stride = 2;
+    CHECK(motion.free_prefix(clear, a, b, n) == n);
+    CHECK(clear.seen.size() == n);
+    CHECK(motion.valid(clear, a, b));
+    // Blocked at the first state: nothing free.
+    BandChecker first;
+    first.stride = 2;
+    first.lo = 0, first.hi = 0.015;
+    CHECK(motion.free_prefix(first, a, b, n) == 0);
+    CHECK(first.seen.size() == 1);
+}
+
 TEST_CASE("check_path: a whole path must join start and goal and be free at every state") {
     qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 2, {});
     const qs::Metric m = qs::metric_for(arm.full_level());

@@ -227,24 +227,40 @@ TEST_CASE("bad input exits 2 with a clear message") {
     CHECK(f.out.find("--fiber-base is vertex or edge") != std::string::npos);
 }
 
-TEST_CASE("--fiber-base: recorded, overrides the file's fiber_base, the same path per seed") {
+namespace {
+
+// A name-valued setting and its option: `--OPTION ON` on the plain file and `SETTING ON` in the
+// file plan the same path for one seed, `--OPTION OFF` overrides the file (another plan), the
+// result records the value, and the path verifies.
+void check_setting_option(const char* option, const char* setting, const char* on, const char* off) {
+    INFO(option);
     const std::string qs = write("arm.qs", kArm);
-    std::string edge_text = kArm;
-    edge_text.replace(edge_text.rfind('}'), 1, "  fiber_base edge\n}");
-    const std::string qs_edge = write("arm_edge.qs", edge_text);
-    const std::string a = (scratch() / "fa.json").string(), b = (scratch() / "fb.json").string(),
-                      c = (scratch() / "fc.json").string();
-    REQUIRE(run(qs + " --out " + a + " --seed 3 --fiber-base edge").status == 0);
-    REQUIRE(run(qs_edge + " --out " + b + " --seed 3").status == 0);
-    REQUIRE(run(qs_edge + " --out " + c + " --seed 3 --fiber-base vertex").status == 0);
+    std::string on_text = kArm;
+    on_text.replace(on_text.rfind('}'), 1, "  " + std::string(setting) + " " + on + "\n}");
+    const std::string qs_on = write(std::string("arm_") + on + ".qs", on_text);
+    const std::string a = (scratch() / "oa.json").string(), b = (scratch() / "ob.json").string(),
+                      c = (scratch() / "oc.json").string();
+    REQUIRE(run(qs + " --out " + a + " --seed 3 " + option + " " + on).status == 0);
+    REQUIRE(run(qs_on + " --out " + b + " --seed 3").status == 0);
+    REQUIRE(run(qs_on + " --out " + c + " --seed 3 " + option + " " + off).status == 0);
     const auto ja = read_json(a), jb = read_json(b), jc = read_json(c);
-    CHECK(ja["fiber_base"] == "edge");
-    CHECK(jb["fiber_base"] == "edge");
-    CHECK(jc["fiber_base"] == "vertex");
+    CHECK(ja[setting] == on);
+    CHECK(jb[setting] == on);
+    CHECK(jc[setting] == off);
     CHECK(ja["path"] == jb["path"]);
     CHECK(ja["iterations"] == jb["iterations"]);
     CHECK(ja["iterations"] != jc["iterations"]);  // deterministic: these two plans differ
     CHECK(run("verify " + qs + " " + a).status == 0);
+}
+
+}  // namespace
+
+TEST_CASE("--fiber-base and --extend: recorded, override the file's setting, the same path per seed") {
+    check_setting_option("--fiber-base", "fiber_base", "edge", "vertex");
+    check_setting_option("--extend", "extend", "partial", "whole");
+    Run f = run(write("arm.qs", kArm) + " --extend some");
+    CHECK(f.status == 2);
+    CHECK(f.out.find("--extend is whole or partial") != std::string::npos);
 }
 
 TEST_CASE("not solved within the limits: exit 1, the file says so") {

@@ -213,23 +213,65 @@ TEST_CASE("same model and seed give the same plan bit for bit; another seed anot
     CHECK(plan_hash(r1) == 1231507218574631412ULL);
 }
 
-TEST_CASE("edge fiber bases: solved, the same plan bit for bit per seed, another plan than vertex bases") {
+namespace {
+
+// A variant of the settings on arm_with_wall through R1 R2 arm: solved and verified, the same
+// plan bit for bit from two checkers, another plan than the defaults'. Returns the plan's hash.
+std::uint64_t variant_plan_hash(const qs::Settings& variant) {
     const qs::Model m = arm_with_wall();
     const qs::Sequence s = sequence_of(m, {0, 1, 2});
-    qs::Settings edge = m.problem.settings;
-    edge.fiber_base = qs::FiberBase::Edge;
     qs::NativeChecker c1(m), c2(m), c3(m);
-    const auto r1 = qs::plan_qrrt(m, s, edge, c1);
-    const auto r2 = qs::plan_qrrt(m, s, edge, c2);
+    const auto r1 = qs::plan_qrrt(m, s, variant, c1);
+    const auto r2 = qs::plan_qrrt(m, s, variant, c2);
     check_solution(m, r1);
     CHECK(r1.path == r2.path);
     CHECK(r1.iterations == r2.iterations);
     CHECK(plan_hash(r1) == plan_hash(r2));
-    qs::Settings vertex = edge;
-    vertex.fiber_base = qs::FiberBase::Vertex;
-    CHECK(plan_hash(r1) != plan_hash(qs::plan_qrrt(m, s, vertex, c3)));
+    CHECK(plan_hash(r1) != plan_hash(qs::plan_qrrt(m, s, m.problem.settings, c3)));
     INFO("plan hash " << plan_hash(r1) << ", iterations " << r1.iterations);
-    CHECK(plan_hash(r1) == 11238941293114511763ULL);  // pinned like the vertex plan above
+    return plan_hash(r1);
+}
+
+}  // namespace
+
+TEST_CASE("edge fiber bases: solved, the same plan bit for bit per seed, another plan than vertex bases") {
+    qs::Settings edge = arm_with_wall().problem.settings;
+    edge.fiber_base = qs::FiberBase::Edge;
+    CHECK(variant_plan_hash(edge) == 11238941293114511763ULL);  // pinned like the vertex plan above
+}
+
+TEST_CASE("partial extension keeps the free part of a blocked step, and nothing when none is free") {
+    // One link swinging from 0 to pi/2 past a box at 45 degrees; every sample is the goal.
+    qs::Model m = qs::toy::planar_arm(1, 1.0, 0.03, 3.0, {});
+    qs::toy::add_box(m, {0.5, 0.5, 0}, {0.2, 0.2, 1});
+    m.problem.start = {0};
+    m.problem.goal = {kPi / 2};
+    qs::Settings s = m.problem.settings;
+    s.goal_bias = 1;
+    s.range = 10;
+    s.iteration_limit = 1;
+    const qs::Sequence seq = trivial(m);
+    qs::NativeChecker c1(m), c2(m), c3(m);
+    const auto whole = qs::plan_qrrt(m, seq, s, c1);
+    CHECK_FALSE(whole.solved);
+    CHECK(whole.levels.back().nodes == 1);  // the blocked step keeps nothing
+    s.extend = qs::Extend::Partial;
+    const auto partial = qs::plan_qrrt(m, seq, s, c2);
+    CHECK_FALSE(partial.solved);
+    CHECK(partial.levels.back().nodes == 2);  // its free part, up to the box
+    // The next step starts at that node, whose first state already touches the box.
+    s.iteration_limit = 2;
+    const auto again = qs::plan_qrrt(m, seq, s, c3);
+    CHECK(again.levels.back().nodes == 2);
+}
+
+TEST_CASE("partial extension: solved and verified, the same plan bit for bit per seed") {
+    const qs::Model m = arm_with_wall();
+    qs::Settings partial = m.problem.settings;
+    partial.extend = qs::Extend::Partial;
+    CHECK(variant_plan_hash(partial) == 12145629068456731973ULL);  // pinned like the vertex plan above
+    qs::NativeChecker native(m);
+    check_solution(m, qs::plan_qrrt(m, trivial(m), partial, native));  // plain RRT too
 }
 
 TEST_CASE("--no-simplify keeps the tree path") {

@@ -2,7 +2,7 @@
 # --vs-ompl: every qsplan run is followed by a qsplan_ompl run of the same sequence and seed, for
 # every one of the 2^J sequences (qsplan_ompl --levels), not only the file's named ones; both go
 # into runs.jsonl and the OMPL log, and the summary compares their medians. With
-# --ompl-planner rrt, only the trivial sequence gets an OMPL run.
+# --ompl-planner rrt, only the trivial sequence gets an OMPL run. `--extend partial` is refused.
 # usage: vs_ompl_test.sh PATH/TO/qsplan PATH/TO/qsplan_ompl
 set -euo pipefail
 qsplan=$1
@@ -14,6 +14,13 @@ trap 'rm -rf "$work"' EXIT
   --out "$work/b" > /dev/null
 "$qsplan" bench "$here/tiny.qs" --sequences all --runs 2 --vs-ompl --ompl-planner rrt --ompl-bin "$ompl" --jobs 2 \
   --no-progress --out "$work/r" > /dev/null
+# OMPL keeps only whole steps: --vs-ompl refuses `extend partial` before any run, and says how to fix it.
+if "$qsplan" bench "$here/tiny.qs" --runs 1 --vs-ompl --extend partial --ompl-bin "$ompl" --no-progress \
+    --out "$work/p" 2> "$work/p.err"; then
+  echo "--vs-ompl with --extend partial should fail"; exit 1
+fi
+grep -q "add --extend whole" "$work/p.err"
+test ! -e "$work/p/runs.jsonl"
 python3 - "$work/b" "$work/r" << 'PY'
 import json, sys
 d, r = sys.argv[1], sys.argv[2]

@@ -22,6 +22,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/collision.hpp"
 #include "engine/fiber_base.hpp"
+#include "engine/motion.hpp"
 #include "tools/bench/enumerate.hpp"
 #include "tools/bench/execute.hpp"
 #include "tools/bench/jsonl.hpp"
@@ -55,6 +56,7 @@ constexpr const char* kUsage =
     "  --set NAME=VALUE      override a `let` constant for every run\n"
     "  --checker native|fcl  the planning checker (default native; FCL always re-checks paths)\n"
     "  --fiber-base vertex|edge   where QRRT takes a fiber's base on the level below (default: the file's)\n"
+    "  --extend whole|partial     what Connect keeps of a blocked step (default: the file's; OMPL: whole)\n"
     "  --no-simplify         do not shortcut paths\n"
     "  --jobs N              parallel runs (default: all cores)\n"
     "  --shard I/N           run only the runs whose index % N == I-1 (1-based I)\n"
@@ -77,6 +79,7 @@ struct Options {
     std::vector<Override> sets;
     bool fcl = false;
     std::optional<FiberBase> fiber_base;
+    std::optional<Extend> extend;
     bool no_simplify = false;
     unsigned jobs = 0;
     Shard shard;
@@ -163,6 +166,9 @@ Expected<Options, std::string> parse(Args args) {
         } else if (a == "--fiber-base") {
             o.fiber_base = parse_fiber_base(t);
             if (!o.fiber_base) return bad("vertex or edge");
+        } else if (a == "--extend") {
+            o.extend = parse_extend(t);
+            if (!o.extend) return bad("whole or partial");
         } else if (a == "--jobs") {
             unsigned n = 0;
             if (!parse_whole(t, n) || n < 1) return bad("a whole number >= 1");
@@ -232,6 +238,7 @@ json identity(const Options& o, std::uint64_t runs_total, std::uint64_t base_see
             {"runs_total", runs_total}};
     // Only when given, so that benches logged before the option existed still resume.
     if (o.fiber_base) id["fiber_base"] = to_string(*o.fiber_base);
+    if (o.extend) id["extend"] = to_string(*o.extend);
     return id;
 }
 
@@ -418,6 +425,13 @@ int bench(Args args) {
         if (o.iterations) p.settings.iteration_limit = *o.iterations;
         if (o.no_simplify) p.settings.simplify = false;
         if (o.fiber_base) p.settings.fiber_base = *o.fiber_base;
+        if (o.extend) p.settings.extend = *o.extend;
+        if (o.vs_ompl && p.settings.extend != Extend::Whole) {
+            // OMPL's RRT and QRRT keep nothing of a blocked step: the two sides would plan differently.
+            std::fprintf(stderr, "qsplan bench: --vs-ompl compares like with like, and OMPL keeps only whole steps; "
+                                 "%s asks for `extend partial`: add --extend whole\n", o.file.c_str());
+            return 2;
+        }
         {
             NativeChecker checker(*model);
             const std::size_t full = model->levels.size() - 1;

@@ -5,6 +5,7 @@
 
 #include "dsl/frontend.hpp"
 #include "engine/fiber_base.hpp"
+#include "engine/motion.hpp"
 #include "tools/qsplan/commands.hpp"
 
 namespace qs::cli {
@@ -81,7 +82,8 @@ std::string summary(const Model& m) {
     const Settings& st = m.problem.settings;
     out += "settings: range " + num(st.range) + ", goal_bias " + num(st.goal_bias) + ", resolution " + num(st.resolution) +
            ", time " + num(st.time_limit) + " s, iterations " + std::to_string(st.iteration_limit) + ", seed " +
-           std::to_string(st.seed) + ", simplify " + (st.simplify ? "on" : "off") + ", fiber_base " + to_string(st.fiber_base) + "\n";
+           std::to_string(st.seed) + ", simplify " + (st.simplify ? "on" : "off") + ", fiber_base " + to_string(st.fiber_base) +
+           ", extend " + to_string(st.extend) + "\n";
     return out;
 }
 

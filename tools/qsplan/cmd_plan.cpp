@@ -1,5 +1,6 @@
 // qsplan FILE.qs [--out PATH.json] [--seed N] [--time S] [--iterations N] [--sequence NAME]
-//                [--checker native|fcl] [--fiber-base vertex|edge] [--no-simplify] [--set NAME=VALUE]...
+//                [--checker native|fcl] [--fiber-base vertex|edge]
+//                [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...
 // Compiles the file, checks start and goal, plans with QRRT, prints a summary and writes the
 // result as JSON (whole or not at all). Exit 0 solved, 1 not solved within the limits, 2 bad
 // input, 130 interrupted (SIGINT/SIGTERM; no output file then).
@@ -32,7 +33,7 @@ int usage_error(const std::string& message) {
     std::fprintf(stderr, "qsplan: %s\n", message.c_str());
     std::fputs("usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N]\n"
                "                      [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]\n"
-               "                      [--no-simplify] [--set NAME=VALUE]...\n",
+               "                      [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...\n",
                stderr);
     return 2;
 }
@@ -50,6 +51,7 @@ struct PlanArgs {
     std::optional<std::uint64_t> seed, iterations;
     std::optional<double> time;
     std::optional<FiberBase> fiber_base;
+    std::optional<Extend> extend;
     bool no_simplify = false;
     std::vector<Override> overrides;
 };
@@ -63,7 +65,7 @@ std::string parse_args(Args args, PlanArgs& a) {
             return args[++i];
         };
         if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
-            arg == "--checker" || arg == "--fiber-base" || arg == "--set") {
+            arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--set") {
             const auto v = value();
             if (!v) return std::string(arg) + " needs a value";
             if (arg == "--out") {
@@ -86,6 +88,9 @@ std::string parse_args(Args args, PlanArgs& a) {
             } else if (arg == "--fiber-base") {
                 a.fiber_base = parse_fiber_base(*v);
                 if (!a.fiber_base) return "--fiber-base is vertex or edge, not '" + std::string(*v) + "'";
+            } else if (arg == "--extend") {
+                a.extend = parse_extend(*v);
+                if (!a.extend) return "--extend is whole or partial, not '" + std::string(*v) + "'";
             } else {
                 auto o = parse_override(*v);
                 if (!o) return "--set " + std::string(*v) + ": " + o.error();
@@ -145,6 +150,7 @@ std::string result_json(const Model& m, const Sequence& seq, const Settings& st,
         {"seed", st.seed},
         {"checker", a.checker},
         {"fiber_base", to_string(st.fiber_base)},
+        {"extend", to_string(st.extend)},
         {"resolution", st.resolution},
         {"overrides", overrides},
         {"levels", levels},
@@ -214,6 +220,7 @@ int plan(Args args) {
     if (a.iterations) st.iteration_limit = *a.iterations;
     if (a.no_simplify) st.simplify = false;
     if (a.fiber_base) st.fiber_base = *a.fiber_base;
+    if (a.extend) st.extend = *a.extend;
 
     if (model.problem.sequences.empty()) {
         std::fprintf(stderr, "qsplan: %s has no sequence to plan with\n", a.file.c_str());

@@ -8,7 +8,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N] [--sequence NAME]\n"
-    "                      [--checker native|fcl] [--fiber-base vertex|edge] [--no-simplify] [--set NAME=VALUE]\n"
+    "                      [--checker native|fcl] [--fiber-base vertex|edge] [--extend whole|partial]\n"
+    "                      [--no-simplify] [--set NAME=VALUE]\n"
     "       qsplan check FILE.qs [--set NAME=VALUE]\n"
     "       qsplan verify FILE.qs PATH.json\n"
     "       qsplan render FILE.qs [--path PATH.json] -o SCENE.svg\n"
