@@ -80,6 +80,11 @@ struct NativeChecker::Impl {
     // in runs of nearby configurations. It changes only the order of the tests, never the verdict.
     // (The same for obstacle hits cost more than it saved: the body had to be placed twice.)
     std::uint32_t last_pair = kNone;
+    // Per level, read on every query: whether it takes the planar path (planar_path) and where
+    // its joint coordinates start (joint_offset).
+    static constexpr std::uint8_t kPlanarNever = 0, kPlanarAlways = 1, kPlanarIfFlatBase = 2;
+    std::vector<std::uint8_t> level_planar;
+    std::vector<std::uint8_t> level_joint_offset;
 
     // The lane path (collision_lanes.hpp): the model in plain form, its scratch, the entry point.
     lanes::Model lane_model{};
@@ -167,6 +172,11 @@ struct NativeChecker::Impl {
         for (std::size_t i = 0; i < b.size(); ++i)
             planar_fk = planar_fk && b.kind[i] != ShapeKind::Box && local_a[i].z == 0 && local_b[i].z == 0;
         for (const Level& l : m.levels) {
+            const bool spatial_base = l.base == BaseMode::R3 || l.base == BaseMode::SE3;
+            level_planar.push_back(!planar_fk || spatial_base ? kPlanarNever
+                                   : l.base == BaseMode::None ? kPlanarIfFlatBase
+                                                              : kPlanarAlways);
+            level_joint_offset.push_back(static_cast<std::uint8_t>(joint_offset(l.base)));
             std::vector<double> r(std::size_t{l.links} + 1, -1.0);
             for (std::uint32_t i = l.body_begin; i < l.body_end; ++i)
                 r[b.frame[i]] = std::max(r[b.frame[i]], extent[i]);
@@ -446,16 +456,31 @@ struct NativeChecker::Impl {
         body_box[i] = bounds(s);
     }
 
-    // The obstacle hit by body i (placed), or kNone.
+    // overlap() for a body placed by place_body2 (a disk or capsule at z = 0) in a planar scene.
+    [[gnu::always_inline]] bool overlap2(const np::Shape& s, std::size_t k) const {
+        const np::Shape& o = obstacles[k];
+        if (o.kind != ShapeKind::Box) return np::overlap(s, o);
+        return aligned[k] ? np::segment_box_within_planar<true>(s.a, s.b, o.pose, o.half, s.radius)
+                          : np::segment_box_within_planar(s.a, s.b, o.pose, o.half, s.radius);
+    }
+
+    // The obstacle hit by body i (placed), or kNone. kPlanar (placed by place_body2): every
+    // box, the body's and the obstacles', spans z = 0 (checked at construction), so the z
+    // overlap is certain and is not tested.
+    template <bool kPlanar>
     [[gnu::always_inline]] std::uint32_t hit_obstacle(std::uint32_t i) {
         const np::Shape& s = body[i];
         const Aabb& q = body_box[i];
         if (linear) {
             const std::size_t n = olx.size();
-            for (std::size_t k = 0; k < n; ++k)
-                if (olx[k] <= q.hi.x && q.lo.x <= ohx[k] && oly[k] <= q.hi.y && q.lo.y <= ohy[k] &&
-                    olz[k] <= q.hi.z && q.lo.z <= ohz[k] && overlap(s, k))
+            for (std::size_t k = 0; k < n; ++k) {
+                if (!(olx[k] <= q.hi.x && q.lo.x <= ohx[k] && oly[k] <= q.hi.y && q.lo.y <= ohy[k])) continue;
+                if constexpr (kPlanar) {
+                    if (overlap2(s, k)) return static_cast<std::uint32_t>(k);
+                } else if (olz[k] <= q.hi.z && q.lo.z <= ohz[k] && overlap(s, k)) {
                     return static_cast<std::uint32_t>(k);
+                }
+            }
             return kNone;
         }
         std::uint32_t which = kNone;
@@ -482,9 +507,8 @@ struct NativeChecker::Impl {
     // Whether the level takes the planar path (the fixed base pose is read per call: callers
     // may move it between queries).
     bool planar_path(const Model& m, std::size_t level_index) const {
-        const Level& l = m.levels[level_index];
-        return planar_fk && (l.base != BaseMode::None || flat(m.chain.base_pose)) && l.base != BaseMode::R3 &&
-               l.base != BaseMode::SE3;
+        const std::uint8_t p = level_planar[level_index];
+        return p == kPlanarAlways || (p == kPlanarIfFlatBase && flat(m.chain.base_pose));
     }
 
     // Forward kinematics fused with the obstacle test: each link frame is computed when its
@@ -509,7 +533,11 @@ struct NativeChecker::Impl {
     // A pose that keeps the plane z = 0 in place (a rotation about z, no z offset).
     static bool flat(const Pose& p) {
         const double* r = p.rot.m;
-        return p.pos.z == 0 && r[2] == 0 && r[5] == 0 && r[6] == 0 && r[7] == 0 && r[8] == 1;
+        // Exact comparisons with 0 in one branch: either zero's sign bit shifted out.
+        std::uint64_t z[5];
+        std::memcpy(&z[0], &p.pos.z, 8), std::memcpy(&z[1], &r[2], 8), std::memcpy(&z[2], &r[5], 8);
+        std::memcpy(&z[3], &r[6], 8), std::memcpy(&z[4], &r[7], 8);
+        return ((z[0] | z[1] | z[2] | z[3] | z[4]) << 1) == 0 && r[8] == 1;
     }
 
     // kPlanar: the chain stays in the plane (checked at construction), so frames keep the upper
@@ -519,7 +547,7 @@ struct NativeChecker::Impl {
     bool collide_impl(const Model& m, std::size_t level_index, const double* q, Contact* contact) {
         const Level& level = m.levels[level_index];
         const Chain& chain = m.chain;
-        const double* joints = q + joint_offset(level.base);
+        const double* joints = q + level_joint_offset[level_index];
         const double* r = reach[level_index].data();
         const std::uint32_t begin = level.body_begin, end = level.body_end;
         const bool has_pairs = level.pair_begin < level.pair_end;
@@ -572,7 +600,7 @@ struct NativeChecker::Impl {
             if constexpr (kPlanar) place_body2(i, frames2[f]);
             else place_body(i, frames[f]);
             if (clear) continue;
-            const std::uint32_t which = hit_obstacle(i);
+            const std::uint32_t which = hit_obstacle<kPlanar>(i);
             if (which != kNone) {
                 if constexpr (kWantContact) *contact = {false, i, which};
                 return true;
@@ -603,33 +631,35 @@ NativeChecker::NativeChecker(NativeChecker&&) noexcept = default;
 NativeChecker& NativeChecker::operator=(NativeChecker&&) noexcept = default;
 
 std::int64_t NativeChecker::first_collision(std::size_t level, std::span<const double> configs) {
-    const Level& l = model_->levels[level];
-    const std::size_t stride = l.stride;
-    // A level without coordinates has exactly one configuration.
-    const std::size_t count = stride ? configs.size() / stride : 1;
-    const bool planar = impl_->planar_path(*model_, level);
+    Impl& im = *impl_;
+    const std::size_t stride = model_->levels[level].stride;
+    const bool planar = im.planar_path(*model_, level);
     const auto scalar = [&](std::size_t from, std::size_t n) {
-        return planar ? impl_->first<true>(*model_, level, configs.data() + from * stride, n, stride)
-                      : impl_->first<false>(*model_, level, configs.data() + from * stride, n, stride);
+        return planar ? im.first<true>(*model_, level, configs.data() + from * stride, n, stride)
+                      : im.first<false>(*model_, level, configs.data() + from * stride, n, stride);
     };
-    std::int64_t hit = -1;
-    if (count >= 2 && impl_->lane_first && impl_->lane_level_ok[level]) {
-        std::int32_t& rate = impl_->first_hit_rate[level];
-        std::size_t from = 0;
-        if (rate > 2048) {
-            hit = scalar(0, 1);
-            from = 1;
+    // A level without coordinates has exactly one configuration. Two or more: no division yet,
+    // since a level whose batches usually end at their first configuration needs no count.
+    const bool several = stride && configs.size() >= 2 * stride;
+    if (several && im.lane_first && im.lane_level_ok[level]) {
+        std::int32_t& rate = im.first_hit_rate[level];
+        const std::size_t from = rate > 2048 ? 1 : 0;
+        if (from && scalar(0, 1) == 0) {
+            rate += (4096 - rate) / 16;
+            ++checks_;
+            return 0;
         }
-        if (hit < 0) {
-            const std::int64_t h = count - from >= 2 ? impl_->first_lanes(*model_, level, configs.data() + from * stride,
-                                                                          count - from, stride, planar)
-                                                     : scalar(from, count - from);
-            hit = h < 0 ? -1 : h + static_cast<std::int64_t>(from);
-        }
+        const std::size_t count = configs.size() / stride;
+        const std::int64_t h = count - from >= 2 ? im.first_lanes(*model_, level, configs.data() + from * stride,
+                                                                  count - from, stride, planar)
+                                                 : scalar(from, count - from);
+        const std::int64_t hit = h < 0 ? -1 : h + static_cast<std::int64_t>(from);
         rate += ((hit == 0 ? 4096 : 0) - rate) / 16;
-    } else {
-        hit = scalar(0, count);
+        checks_ += hit < 0 ? count : static_cast<std::size_t>(hit) + 1;
+        return hit;
     }
+    const std::size_t count = stride ? configs.size() / stride : 1;
+    const std::int64_t hit = scalar(0, count);
     checks_ += hit < 0 ? count : static_cast<std::size_t>(hit) + 1;
     return hit;
 }

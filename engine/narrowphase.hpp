@@ -175,7 +175,7 @@ inline bool segment_box_within(Vec3 a, Vec3 b, const Pose& box, Vec3 h, double l
 // the same. kAligned: the box is not turned (its 2x2 block is the identity), so the products
 // with 1 and 0 that take a point into its frame are left out (the same values).
 template <bool kAligned = false>
-inline bool segment_box_within_planar(Vec3 a, Vec3 b, const Pose& box, Vec3 h, double limit) {
+[[gnu::always_inline]] inline bool segment_box_within_planar(Vec3 a, Vec3 b, const Pose& box, Vec3 h, double limit) {
     const double* m = box.rot.m;
     const double ax = a.x - box.pos.x, ay = a.y - box.pos.y, bx = b.x - box.pos.x, by = b.y - box.pos.y;
     // Box-frame coordinates (the transpose of the rotation's upper 2x2 block).
