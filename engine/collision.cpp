@@ -85,6 +85,17 @@ struct NativeChecker::Impl {
     static constexpr std::uint8_t kPlanarNever = 0, kPlanarAlways = 1, kPlanarIfFlatBase = 2;
     std::vector<std::uint8_t> level_planar;
     std::vector<std::uint8_t> level_joint_offset;
+    // A fixed base's first link, per level (init_first_link): the cells of its joint's range in
+    // which an end point of one of the link's bodies certainly lies inside an obstacle box. Each
+    // such configuration collides, and the exact tests would say so too (see init_first_link).
+    struct FirstLink {
+        std::uint32_t cells = 0;  // 0: no table for this level
+        std::int16_t coordinate = -1;
+        double lo = 0, cells_per_unit = 0, cell_count = 0;
+        double base[6] = {};  // the base pose it holds for: rotation m0, m1, m3, m4, position x, y
+        std::vector<std::uint8_t> hit;
+    };
+    std::vector<FirstLink> first_link;
 
     // The lane path (collision_lanes.hpp): the model in plain form, its scratch, the entry point.
     lanes::Model lane_model{};
@@ -187,7 +198,90 @@ struct NativeChecker::Impl {
                 if (v >= 0) v = v * (1 + 1e-9) + 1e-12;
             reach.push_back(std::move(r));
         }
+        init_first_link(m);
         init_lanes(m);
+    }
+
+    // Why a cell's verdict is certain: frame 1 of a fixed planar base is B N R(theta) with its
+    // origin fixed (B the base pose's 2x2 block, N the base step's, R the joint's rotation), so
+    // within a cell of width h a body point at distance |v| from that origin moves at most
+    // |BN| |v| 0.51 h (0.51: a q that rounding puts in a neighbouring cell is still covered). A
+    // point farther than that, plus 1e-9 (the kinematics' rounding is ~1e-15 here), inside an
+    // obstacle box is inside it for every q of the cell in the checker's own arithmetic: there
+    // the box test passes and segment_box_within_planar's end point test returns true (the box
+    // frame coordinates are within the half extents, so `out` is 0), whatever the order of the
+    // obstacles. So the table only ever says what the exact path would say, never less.
+    void init_first_link(const Model& m) {
+        first_link.assign(m.levels.size(), FirstLink{});
+        if (!planar_fk || steps.empty() || obstacles.empty()) return;
+        const LinkStep& st = steps[0];
+        const Pose& t = m.chain.base_pose;
+        if (st.axis != 2 || st.coordinate < 0 || !flat(t)) return;
+        const double b[4] = {t.rot.m[0], t.rot.m[1], t.rot.m[3], t.rot.m[4]};
+        double n[4] = {1, 0, 0, 1};
+        if (st.next_rotates) n[0] = st.next.rot.m[0], n[1] = st.next.rot.m[1], n[2] = st.next.rot.m[3], n[3] = st.next.rot.m[4];
+        const double bn[4] = {b[0] * n[0] + b[1] * n[2], b[0] * n[1] + b[1] * n[3], b[2] * n[0] + b[3] * n[2],
+                              b[2] * n[1] + b[3] * n[3]};
+        const double ox = b[0] * st.next.pos.x + b[1] * st.next.pos.y + t.pos.x;
+        const double oy = b[2] * st.next.pos.x + b[3] * st.next.pos.y + t.pos.y;
+        const double gain = std::sqrt(bn[0] * bn[0] + bn[1] * bn[1] + bn[2] * bn[2] + bn[3] * bn[3]);
+        constexpr std::uint32_t kCells = 4096;
+        for (std::size_t li = 0; li < m.levels.size(); ++li) {
+            const Level& l = m.levels[li];
+            const auto j = static_cast<std::size_t>(st.coordinate);
+            if (l.base != BaseMode::None || l.links < 1 || j >= l.lower.size() || j >= l.upper.size()) continue;
+            const double lo = l.lower[j], hi = l.upper[j];
+            if (!(std::isfinite(lo) && std::isfinite(hi) && hi > lo)) continue;
+            FirstLink fl;
+            fl.cells = kCells;
+            fl.coordinate = st.coordinate;
+            fl.lo = lo;
+            fl.cells_per_unit = kCells / (hi - lo);
+            fl.cell_count = kCells;
+            std::copy(b, b + 4, fl.base);
+            fl.base[4] = t.pos.x, fl.base[5] = t.pos.y;
+            fl.hit.assign(kCells, 0);
+            const double h = (hi - lo) / kCells;
+            bool any = false;
+            for (std::uint32_t c = 0; c < kCells; ++c) {
+                const double theta = st.sign * (lo + (c + 0.5) * h);
+                const double cs = std::cos(theta), sn = std::sin(theta);
+                const double m1[4] = {bn[0] * cs + bn[1] * sn, bn[1] * cs - bn[0] * sn, bn[2] * cs + bn[3] * sn,
+                                      bn[3] * cs - bn[2] * sn};
+                for (std::uint32_t i = l.body_begin; i < l.body_end && !fl.hit[c]; ++i) {
+                    if (m.bodies.frame[i] != 1) continue;
+                    const Vec3 ends[2] = {local_a[i], local_b[i]};
+                    for (const Vec3& v : ends) {
+                        const double px = m1[0] * v.x + m1[1] * v.y + ox, py = m1[2] * v.x + m1[3] * v.y + oy;
+                        const double move = 1.5 * gain * std::hypot(v.x, v.y) * 0.51 * h;
+                        for (std::size_t k = 0; k < obstacles.size(); ++k) {
+                            const np::Shape& o = obstacles[k];
+                            if (o.kind != ShapeKind::Box) continue;
+                            const double* r = o.pose.rot.m;
+                            const double wx = px - o.pose.pos.x, wy = py - o.pose.pos.y;
+                            const double lx = r[0] * wx + r[3] * wy, ly = r[1] * wx + r[4] * wy;
+                            const double margin = move + 1e-9 * (1 + std::fabs(px) + std::fabs(py) + std::fabs(o.pose.pos.x) +
+                                                                 std::fabs(o.pose.pos.y) + o.half.x + o.half.y);
+                            if (std::fabs(lx) <= o.half.x - margin && std::fabs(ly) <= o.half.y - margin) fl.hit[c] = 1;
+                        }
+                    }
+                }
+                any = any || fl.hit[c];
+            }
+            if (any) first_link[li] = std::move(fl);
+        }
+    }
+
+    // Whether the first-link table of the level says that q collides (init_first_link).
+    [[gnu::always_inline]] bool first_link_hit(const Model& m, std::size_t level_index, const double* joints) const {
+        const FirstLink& fl = first_link[level_index];
+        if (!fl.cells) return false;
+        const double t = (joints[fl.coordinate] - fl.lo) * fl.cells_per_unit;
+        if (!(t >= 0 && t < fl.cell_count) || !fl.hit[static_cast<std::size_t>(t)]) return false;
+        // Callers may move the fixed base between queries: the table holds for the one it was built for.
+        const Pose& p = m.chain.base_pose;
+        return p.rot.m[0] == fl.base[0] && p.rot.m[1] == fl.base[1] && p.rot.m[3] == fl.base[2] &&
+               p.rot.m[4] == fl.base[3] && p.pos.x == fl.base[4] && p.pos.y == fl.base[5];
     }
 
     void init_lanes(const Model& m) {
@@ -548,6 +642,9 @@ struct NativeChecker::Impl {
         const Level& level = m.levels[level_index];
         const Chain& chain = m.chain;
         const double* joints = q + level_joint_offset[level_index];
+        if constexpr (kPlanar && !kWantContact) {
+            if (first_link_hit(m, level_index, joints)) return true;
+        }
         const double* r = reach[level_index].data();
         const std::uint32_t begin = level.body_begin, end = level.body_end;
         const bool has_pairs = level.pair_begin < level.pair_end;

@@ -662,3 +662,53 @@ TEST_CASE("planar kinematics and tests give the verdicts of the 3D path") {
     few_obstacles(arm, 5, 1.5, true, 89);
     compare(arm, 97);
 }
+
+TEST_CASE("a fixed base's first-link table says only what the exact tests say") {
+    // A well around a turned, offset base, as in robots/planar_arm_*.qs: the first link's end
+    // lies deep in a wall for most of its range, which is what the table certifies. Its joint
+    // is swept finely, across every cell boundary of the table and just either side of it.
+    Model arm = toy::planar_arm(5, 0.4, 0.04, 0.95 * kPi, {1, 3});
+    arm.chain.base_pose.pos = {0.05, -0.02, 0};
+    arm.chain.base_pose.rot = rot_z(0.3);
+    toy::add_box(arm, {-0.55, 0.2, 0}, {0.8, 3.0, 1.0}, 0.3);
+    toy::add_box(arm, {0.65, 0.2, 0}, {0.8, 3.0, 1.0}, 0.3);
+    toy::add_box(arm, {0.1, 2.4, 0}, {2.0, 0.4, 1.0});
+    NativeChecker checker(arm);
+    std::mt19937_64 rng(101);
+    std::uniform_real_distribution<double> unit(0, 1);
+    std::vector<double> q(arm.full_level().stride + 1);
+    int hits = 0, total = 0, mismatches = 0;
+    const auto check = [&](std::size_t level) {
+        const bool ref = brute_force_collides(arm, level, q.data());
+        mismatches += checker.is_free(level, q.data()) == ref;
+        mismatches += checker.find_contact(level, q.data()).has_value() != ref;
+        hits += ref;
+        ++total;
+    };
+    for (std::size_t level = 0; level < arm.levels.size(); ++level) {
+        const Level& l = arm.levels[level];
+        const double lo = l.lower[0], hi = l.upper[0];
+        for (int c = 0; c <= 4096; ++c) {
+            const double edge = lo + (hi - lo) * c / 4096;
+            for (const double q0 : {std::nextafter(edge, -INFINITY), edge, std::nextafter(edge, INFINITY),
+                                    edge + (hi - lo) * unit(rng) / 4096}) {
+                random_config(l, rng, q.data());
+                q[0] = q0;
+                check(level);
+            }
+        }
+    }
+    CHECK(mismatches == 0);
+    CHECK(hits > total / 2);
+    CHECK(hits < total * 19 / 20);
+    // The base moved after construction: the table holds for the old pose and must be ignored.
+    for (const Vec3 at : {Vec3{0.3, 0, 0}, Vec3{-2, 1, 0}, Vec3{0.05, -0.02, 0}}) {
+        arm.chain.base_pose.pos = at;
+        arm.chain.base_pose.rot = rot_z(at.x);
+        for (int k = 0; k < 4000; ++k) {
+            random_config(arm.full_level(), rng, q.data());
+            check(arm.levels.size() - 1);
+        }
+    }
+    CHECK(mismatches == 0);
+}
