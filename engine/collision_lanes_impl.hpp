@@ -371,12 +371,28 @@ inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std
     return yes;
 }
 
+// Up to this many obstacles (collision.cpp's kLinearObstacles, obstacle_mode 0) the entry point
+// broadcasts their boxes once per call, not once per body and block: AVX2 compares take no
+// broadcast operand, and the broadcasts were a sixth of the planar snake's instructions.
+constexpr std::uint32_t kBroadcastObstacles = 8;
+enum : int { kOlx = 0, kOhx, kOly, kOhy, kOlz, kOhz, kPerObstacle };
+
 // Obstacle k against the lanes of body b still in `lanes`; drops the lanes above a hit.
+// `boxes`: the broadcast obstacle boxes, or null. kPlanar: every box, the bodies' (place_body2)
+// and the obstacles', spans z = 0 (NativeChecker::Impl::planar), so the z overlap is certain.
 template <bool kPlanar>
 [[gnu::always_inline]] inline void test_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k,
-                                                 Bits& lanes) {
-    const vi over = le(splat(m.olx[k]), s[kHi]) & le(s[kLo], splat(m.ohx[k])) & le(splat(m.oly[k]), s[kHi + 1]) &
-                    le(s[kLo + 1], splat(m.ohy[k])) & le(splat(m.olz[k]), s[kHi + 2]) & le(s[kLo + 2], splat(m.ohz[k]));
+                                                 Bits& lanes, const vd* boxes) {
+    vi over;
+    if (boxes) {
+        const vd* o = boxes + kPerObstacle * k;
+        over = le(o[kOlx], s[kHi]) & le(s[kLo], o[kOhx]) & le(o[kOly], s[kHi + 1]) & le(s[kLo + 1], o[kOhy]);
+        if constexpr (!kPlanar) over &= le(o[kOlz], s[kHi + 2]) & le(s[kLo + 2], o[kOhz]);
+    } else {
+        over = le(splat(m.olx[k]), s[kHi]) & le(s[kLo], splat(m.ohx[k])) & le(splat(m.oly[k]), s[kHi + 1]) &
+               le(s[kLo + 1], splat(m.ohy[k]));
+        if constexpr (!kPlanar) over &= le(splat(m.olz[k]), s[kHi + 2]) & le(s[kLo + 2], splat(m.ohz[k]));
+    }
     const Bits cand = bits(over) & lanes;
     if (!cand) return;
     const Bits yes = exact_obstacle<kPlanar>(m, b, s, k, cand);
@@ -385,10 +401,10 @@ template <bool kPlanar>
 
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
-inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes) {
+inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
     const Bits start = lanes;
     if (m.obstacle_mode == 0) {
-        for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes);
+        for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes, boxes);
     } else {
         // The candidates of the lanes' union box.
         double lo[3], hi[3];
@@ -401,13 +417,13 @@ inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_
             }
         }
         const std::uint32_t n = m.candidates(m.context, lo, hi, q.candidates);
-        for (std::uint32_t j = 0; j < n && lanes; ++j) test_obstacle<kPlanar>(m, b, s, q.candidates[j], lanes);
+        for (std::uint32_t j = 0; j < n && lanes; ++j) test_obstacle<kPlanar>(m, b, s, q.candidates[j], lanes, nullptr);
     }
     return lanes == start ? W : __builtin_ctz(start & ~lanes);
 }
 
 template <bool kPlanar>
-inline int block(const Model& m, const Query& q, std::size_t c0) {
+inline int block(const Model& m, const Query& q, std::size_t c0, const vd* boxes) {
     const std::size_t valid = q.count - c0 < static_cast<std::size_t>(W) ? q.count - c0 : W;
     const double* base = q.configs + c0 * q.stride;
     const std::size_t stride = q.stride;
@@ -520,7 +536,7 @@ inline int block(const Model& m, const Query& q, std::size_t c0) {
         else place_body(b, f3, s);
         const Bits test = alive & ~clear0;
         if (!test) continue;
-        const int h = hit_obstacle<kPlanar>(m, q, b, s, test);
+        const int h = hit_obstacle<kPlanar>(m, q, b, s, test, boxes);
         if (h < W) {
             record(h);
             if (!alive) return first_hit;
@@ -547,8 +563,18 @@ inline int block(const Model& m, const Query& q, std::size_t c0) {
 }  // namespace
 
 std::int64_t QS_LANES_ENTRY(const Model& m, const Query& q) {
+    vd broadcast[kPerObstacle * kBroadcastObstacles];
+    const vd* boxes = nullptr;
+    if (m.obstacle_mode == 0 && m.obstacle_count <= kBroadcastObstacles) {
+        for (std::uint32_t k = 0; k < m.obstacle_count; ++k) {
+            vd* o = broadcast + kPerObstacle * k;
+            o[kOlx] = splat(m.olx[k]), o[kOhx] = splat(m.ohx[k]), o[kOly] = splat(m.oly[k]);
+            o[kOhy] = splat(m.ohy[k]), o[kOlz] = splat(m.olz[k]), o[kOhz] = splat(m.ohz[k]);
+        }
+        boxes = broadcast;
+    }
     for (std::size_t c0 = 0; c0 < q.count; c0 += W) {
-        const int h = q.planar ? block<true>(m, q, c0) : block<false>(m, q, c0);
+        const int h = q.planar ? block<true>(m, q, c0, boxes) : block<false>(m, q, c0, boxes);
         if (h >= 0) return static_cast<std::int64_t>(c0) + h;
     }
     return -1;
