@@ -204,13 +204,15 @@ struct NativeChecker::Impl {
 
     // Why a cell's verdict is certain: frame 1 of a fixed planar base is B N R(theta) with its
     // origin fixed (B the base pose's 2x2 block, N the base step's, R the joint's rotation), so
-    // within a cell of width h a body point at distance |v| from that origin moves at most
-    // |BN| |v| 0.51 h (0.51: a q that rounding puts in a neighbouring cell is still covered). A
-    // point farther than that, plus 1e-9 (the kinematics' rounding is ~1e-15 here), inside an
-    // obstacle box is inside it for every q of the cell in the checker's own arithmetic: there
-    // the box test passes and segment_box_within_planar's end point test returns true (the box
-    // frame coordinates are within the half extents, so `out` is 0), whatever the order of the
-    // obstacles. So the table only ever says what the exact path would say, never less.
+    // within a cell of width h a body end point at distance |v| from that origin moves at most
+    // |BN| |v| 0.51 h (0.51: a q that rounding puts in a neighbouring cell is still covered;
+    // 1.5 more for the box frame). An end point that stays, by that much plus 1e-9 (the
+    // kinematics' rounding is ~1e-15 here), inside an obstacle box or within the body's radius
+    // of it does so for every q of the cell in the checker's own arithmetic: there the box test
+    // passes, segment_box_within_planar's slab test cannot separate (the point is within
+    // (half + radius) * kSlack on each axis) and its end point test returns true (the computed
+    // distance is below the radius), whatever the order of the obstacles. So the table only
+    // ever says what the exact path would say, never less.
     void init_first_link(const Model& m) {
         first_link.assign(m.levels.size(), FirstLink{});
         if (!planar_fk || steps.empty() || obstacles.empty()) return;
@@ -262,7 +264,9 @@ struct NativeChecker::Impl {
                             const double lx = r[0] * wx + r[3] * wy, ly = r[1] * wx + r[4] * wy;
                             const double margin = move + 1e-9 * (1 + std::fabs(px) + std::fabs(py) + std::fabs(o.pose.pos.x) +
                                                                  std::fabs(o.pose.pos.y) + o.half.x + o.half.y);
-                            if (std::fabs(lx) <= o.half.x - margin && std::fabs(ly) <= o.half.y - margin) fl.hit[c] = 1;
+                            const double ex = std::fabs(lx) - o.half.x, ey = std::fabs(ly) - o.half.y;
+                            const double out = std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
+                            if ((ex <= -margin && ey <= -margin) || out <= body[i].radius - margin) fl.hit[c] = 1;
                         }
                     }
                 }
