@@ -325,6 +325,7 @@ struct NativeChecker::Impl {
             o.pos[0] = ob.pose.pos.x, o.pos[1] = ob.pose.pos.y, o.pos[2] = ob.pose.pos.z;
             o.half[0] = ob.half.x, o.half[1] = ob.half.y, o.half[2] = ob.half.z;
             o.outer = box_outer[k], o.inner = box_inner[k];
+            o.radius = ob.radius;
             lane_obstacles.push_back(o);
         }
         lane_candidates.resize(obstacles.size());

@@ -41,6 +41,7 @@ struct Obstacle {
     bool aligned;       // a box whose rotation is the identity
     double rot[9], pos[3], half[3];
     double outer, inner;  // np::box_outer_radius, box_inner_radius (boxes)
+    double radius;        // spheres and capsules
 };
 
 // A body of one lane, handed back to the scalar narrow phase.

@@ -308,6 +308,18 @@ inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
     return o;
 }
 
+// np::point_segment_sq(p, a, b) for the segment of a placed body (a = b for a sphere).
+[[gnu::always_inline]] inline vd point_segment_sq(const double* p, const vd_alias* s) {
+    const vd dx = s[kB] - s[kA], dy = s[kB + 1] - s[kA + 1], dz = s[kB + 2] - s[kA + 2];
+    const vd wx = splat(p[0]) - s[kA], wy = splat(p[1]) - s[kA + 1], wz = splat(p[2]) - s[kA + 2];
+    const vd dd = dx * dx + dy * dy + dz * dz;
+    const vd t0 = (wx * dx + wy * dy + wz * dz) / dd;
+    const vd t1 = sel(lt(t0, splat(0.0)), splat(0.0), sel(gt(t0, splat(1.0)), splat(1.0), t0));
+    const vd t = sel(gt(dd, splat(0.0)), t1, splat(0.0));
+    const vd ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
+    return ex * ex + ey * ey + ez * ez;
+}
+
 // The lanes in `lanes` where body b (placed in s) overlaps obstacle k, as the scalar overlap()
 // decides: the cheap shortcuts of its first test in the lanes, the rest per lane in the scalar
 // function itself. Only the lowest hit matters to the caller; lanes above a hit are not tested.
@@ -343,21 +355,20 @@ inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std
             yes = bits(touch) & lanes & ~no;
             maybe = lanes & ~no & ~yes;
         } else if (!m.world_planar) {
-            // np::segment_box_within_radii's sphere shortcuts: point_segment_sq(box centre, a, b).
-            const vd dx = s[kB] - s[kA], dy = s[kB + 1] - s[kA + 1], dz = s[kB + 2] - s[kA + 2];
-            const vd wx = splat(o.pos[0]) - s[kA], wy = splat(o.pos[1]) - s[kA + 1], wz = splat(o.pos[2]) - s[kA + 2];
-            const vd dd = dx * dx + dy * dy + dz * dz;
-            const vd t0 = (wx * dx + wy * dy + wz * dz) / dd;
-            const vd t1 = sel(lt(t0, splat(0.0)), splat(0.0), sel(gt(t0, splat(1.0)), splat(1.0), t0));
-            const vd t = sel(gt(dd, splat(0.0)), t1, splat(0.0));
-            const vd ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
-            const vd c2 = ex * ex + ey * ey + ez * ez;
+            // np::segment_box_within_radii's sphere shortcuts.
+            const vd c2 = point_segment_sq(o.pos, s);
             const double outer = (limit + o.outer) * kSlack;
             const double inner = (limit + o.inner) / kSlack;
             const Bits no = bits(gt(c2, splat(outer * outer))) & lanes;
             yes = bits(le(c2, splat(inner * inner))) & lanes & ~no;
             maybe = lanes & ~no & ~yes;
         }
+    } else if (b.kind == kCapsule && o.kind == kSphere) {
+        // np::overlap's capsule-sphere test, whole (the planar snake's disks sent every
+        // candidate lane to the scalar test).
+        const double r = b.radius + o.radius;
+        yes = bits(le(point_segment_sq(o.pos, s), splat(r * r))) & lanes;
+        maybe = 0;
     }
     // Lanes above the lowest certain hit do not matter.
     if (yes) maybe &= below(__builtin_ctz(yes));
