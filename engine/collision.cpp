@@ -243,6 +243,20 @@ struct NativeChecker::Impl {
             std::copy(b, b + 4, fl.base);
             fl.base[4] = t.pos.x, fl.base[5] = t.pos.y;
             fl.hit.assign(kCells, 0);
+            // Only boxes within the link-1 bodies' reach can hold a marked cell (the
+            // construction stays cheap among thousands of obstacles; leaving one out can only
+            // mark fewer cells).
+            double reach1 = -1;
+            for (std::uint32_t i = l.body_begin; i < l.body_end; ++i)
+                if (m.bodies.frame[i] == 1)
+                    reach1 = std::max(reach1, gain * std::max(std::hypot(local_a[i].x, local_a[i].y),
+                                                              std::hypot(local_b[i].x, local_b[i].y)) + body[i].radius);
+            std::vector<std::size_t> near;
+            for (std::size_t k = 0; k < obstacles.size(); ++k) {
+                const double dx = std::max({olx[k] - ox, ox - ohx[k], 0.0}), dy = std::max({oly[k] - oy, oy - ohy[k], 0.0});
+                if (obstacles[k].kind == ShapeKind::Box && std::hypot(dx, dy) <= reach1 + 1e-6) near.push_back(k);
+            }
+            if (near.empty()) continue;
             const double h = (hi - lo) / kCells;
             bool any = false;
             for (std::uint32_t c = 0; c < kCells; ++c) {
@@ -256,9 +270,8 @@ struct NativeChecker::Impl {
                     for (const Vec3& v : ends) {
                         const double px = m1[0] * v.x + m1[1] * v.y + ox, py = m1[2] * v.x + m1[3] * v.y + oy;
                         const double move = 1.5 * gain * std::hypot(v.x, v.y) * 0.51 * h;
-                        for (std::size_t k = 0; k < obstacles.size(); ++k) {
+                        for (const std::size_t k : near) {
                             const np::Shape& o = obstacles[k];
-                            if (o.kind != ShapeKind::Box) continue;
                             const double* r = o.pose.rot.m;
                             const double wx = px - o.pose.pos.x, wy = py - o.pose.pos.y;
                             const double lx = r[0] * wx + r[3] * wy, ly = r[1] * wx + r[4] * wy;
