@@ -86,8 +86,9 @@ struct NativeChecker::Impl {
     std::vector<std::uint8_t> level_planar;
     std::vector<std::uint8_t> level_joint_offset;
     // A fixed base's first link, per level (init_first_link): the cells of its joint's range in
-    // which an end point of one of the link's bodies certainly lies inside an obstacle box. Each
-    // such configuration collides, and the exact tests would say so too (see init_first_link).
+    // which an end point of one of the link's bodies certainly lies inside an obstacle box or
+    // within the body's radius of it. Each such configuration collides, and the exact tests
+    // would say so too (see init_first_link).
     struct FirstLink {
         std::uint32_t cells = 0;  // 0: no table for this level
         std::int16_t coordinate = -1;
@@ -211,8 +212,8 @@ struct NativeChecker::Impl {
     // of it does so for every q of the cell in the checker's own arithmetic: there the box test
     // passes, segment_box_within_planar's slab test cannot separate (the point is within
     // (half + radius) * kSlack on each axis) and its end point test returns true (the computed
-    // distance is below the radius), whatever the order of the obstacles. So the table only
-    // ever says what the exact path would say, never less.
+    // distance is below the radius), whatever the order of the obstacles. So the table never
+    // claims a collision that the exact path would not find.
     void init_first_link(const Model& m) {
         first_link.assign(m.levels.size(), FirstLink{});
         if (!planar_fk || steps.empty() || obstacles.empty()) return;
