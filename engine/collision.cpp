@@ -80,6 +80,23 @@ struct NativeChecker::Impl {
     // in runs of nearby configurations. It changes only the order of the tests, never the verdict.
     // (The same for obstacle hits cost more than it saved: the body had to be placed twice.)
     std::uint32_t last_pair = kNone;
+    // Per level, read on every query: whether it takes the planar path (planar_path) and where
+    // its joint coordinates start (joint_offset).
+    static constexpr std::uint8_t kPlanarNever = 0, kPlanarAlways = 1, kPlanarIfFlatBase = 2;
+    std::vector<std::uint8_t> level_planar;
+    std::vector<std::uint8_t> level_joint_offset;
+    // A fixed base's first link, per level (init_first_link): the cells of its joint's range in
+    // which an end point of one of the link's bodies certainly lies inside an obstacle box or
+    // within the body's radius of it. Each such configuration collides, and the exact tests
+    // would say so too (see init_first_link).
+    struct FirstLink {
+        std::uint32_t cells = 0;  // 0: no table for this level
+        std::int16_t coordinate = -1;
+        double lo = 0, cells_per_unit = 0, cell_count = 0;
+        double base[6] = {};  // the base pose it holds for: rotation m0, m1, m3, m4, position x, y
+        std::vector<std::uint8_t> hit;
+    };
+    std::vector<FirstLink> first_link;
 
     // The lane path (collision_lanes.hpp): the model in plain form, its scratch, the entry point.
     lanes::Model lane_model{};
@@ -167,6 +184,11 @@ struct NativeChecker::Impl {
         for (std::size_t i = 0; i < b.size(); ++i)
             planar_fk = planar_fk && b.kind[i] != ShapeKind::Box && local_a[i].z == 0 && local_b[i].z == 0;
         for (const Level& l : m.levels) {
+            const bool spatial_base = l.base == BaseMode::R3 || l.base == BaseMode::SE3;
+            level_planar.push_back(!planar_fk || spatial_base ? kPlanarNever
+                                   : l.base == BaseMode::None ? kPlanarIfFlatBase
+                                                              : kPlanarAlways);
+            level_joint_offset.push_back(static_cast<std::uint8_t>(joint_offset(l.base)));
             std::vector<double> r(std::size_t{l.links} + 1, -1.0);
             for (std::uint32_t i = l.body_begin; i < l.body_end; ++i)
                 r[b.frame[i]] = std::max(r[b.frame[i]], extent[i]);
@@ -177,7 +199,107 @@ struct NativeChecker::Impl {
                 if (v >= 0) v = v * (1 + 1e-9) + 1e-12;
             reach.push_back(std::move(r));
         }
+        init_first_link(m);
         init_lanes(m);
+    }
+
+    // Why a cell's verdict is certain: frame 1 of a fixed planar base is B N R(theta) with its
+    // origin fixed (B the base pose's 2x2 block, N the base step's, R the joint's rotation), so
+    // within a cell of width h a body end point at distance |v| from that origin moves at most
+    // |BN| |v| 0.51 h (0.51: a q that rounding puts in a neighbouring cell is still covered;
+    // 1.5 more for the box frame). An end point that stays, by that much plus 1e-9 (the
+    // kinematics' rounding is ~1e-15 here), inside an obstacle box or within the body's radius
+    // of it does so for every q of the cell in the checker's own arithmetic: there the box test
+    // passes, segment_box_within_planar's slab test cannot separate (the point is within
+    // (half + radius) * kSlack on each axis) and its end point test returns true (the computed
+    // distance is below the radius), whatever the order of the obstacles. So the table never
+    // claims a collision that the exact path would not find.
+    void init_first_link(const Model& m) {
+        first_link.assign(m.levels.size(), FirstLink{});
+        if (!planar_fk || steps.empty() || obstacles.empty()) return;
+        const LinkStep& st = steps[0];
+        const Pose& t = m.chain.base_pose;
+        if (st.axis != 2 || st.coordinate < 0 || !flat(t)) return;
+        const double b[4] = {t.rot.m[0], t.rot.m[1], t.rot.m[3], t.rot.m[4]};
+        double n[4] = {1, 0, 0, 1};
+        if (st.next_rotates) n[0] = st.next.rot.m[0], n[1] = st.next.rot.m[1], n[2] = st.next.rot.m[3], n[3] = st.next.rot.m[4];
+        const double bn[4] = {b[0] * n[0] + b[1] * n[2], b[0] * n[1] + b[1] * n[3], b[2] * n[0] + b[3] * n[2],
+                              b[2] * n[1] + b[3] * n[3]};
+        const double ox = b[0] * st.next.pos.x + b[1] * st.next.pos.y + t.pos.x;
+        const double oy = b[2] * st.next.pos.x + b[3] * st.next.pos.y + t.pos.y;
+        const double gain = std::sqrt(bn[0] * bn[0] + bn[1] * bn[1] + bn[2] * bn[2] + bn[3] * bn[3]);
+        constexpr std::uint32_t kCells = 4096;
+        for (std::size_t li = 0; li < m.levels.size(); ++li) {
+            const Level& l = m.levels[li];
+            const auto j = static_cast<std::size_t>(st.coordinate);
+            if (l.base != BaseMode::None || l.links < 1 || j >= l.lower.size() || j >= l.upper.size()) continue;
+            const double lo = l.lower[j], hi = l.upper[j];
+            if (!(std::isfinite(lo) && std::isfinite(hi) && hi > lo)) continue;
+            FirstLink fl;
+            fl.cells = kCells;
+            fl.coordinate = st.coordinate;
+            fl.lo = lo;
+            fl.cells_per_unit = kCells / (hi - lo);
+            fl.cell_count = kCells;
+            std::copy(b, b + 4, fl.base);
+            fl.base[4] = t.pos.x, fl.base[5] = t.pos.y;
+            fl.hit.assign(kCells, 0);
+            // Only boxes within the link-1 bodies' reach can hold a marked cell (the
+            // construction stays cheap among thousands of obstacles; leaving one out can only
+            // mark fewer cells).
+            double reach1 = -1;
+            for (std::uint32_t i = l.body_begin; i < l.body_end; ++i)
+                if (m.bodies.frame[i] == 1)
+                    reach1 = std::max(reach1, gain * std::max(std::hypot(local_a[i].x, local_a[i].y),
+                                                              std::hypot(local_b[i].x, local_b[i].y)) + body[i].radius);
+            std::vector<std::size_t> near;
+            for (std::size_t k = 0; k < obstacles.size(); ++k) {
+                const double dx = std::max({olx[k] - ox, ox - ohx[k], 0.0}), dy = std::max({oly[k] - oy, oy - ohy[k], 0.0});
+                if (obstacles[k].kind == ShapeKind::Box && std::hypot(dx, dy) <= reach1 + 1e-6) near.push_back(k);
+            }
+            if (near.empty()) continue;
+            const double h = (hi - lo) / kCells;
+            bool any = false;
+            for (std::uint32_t c = 0; c < kCells; ++c) {
+                const double theta = st.sign * (lo + (c + 0.5) * h);
+                const double cs = std::cos(theta), sn = std::sin(theta);
+                const double m1[4] = {bn[0] * cs + bn[1] * sn, bn[1] * cs - bn[0] * sn, bn[2] * cs + bn[3] * sn,
+                                      bn[3] * cs - bn[2] * sn};
+                for (std::uint32_t i = l.body_begin; i < l.body_end && !fl.hit[c]; ++i) {
+                    if (m.bodies.frame[i] != 1) continue;
+                    const Vec3 ends[2] = {local_a[i], local_b[i]};
+                    for (const Vec3& v : ends) {
+                        const double px = m1[0] * v.x + m1[1] * v.y + ox, py = m1[2] * v.x + m1[3] * v.y + oy;
+                        const double move = 1.5 * gain * std::hypot(v.x, v.y) * 0.51 * h;
+                        for (const std::size_t k : near) {
+                            const np::Shape& o = obstacles[k];
+                            const double* r = o.pose.rot.m;
+                            const double wx = px - o.pose.pos.x, wy = py - o.pose.pos.y;
+                            const double lx = r[0] * wx + r[3] * wy, ly = r[1] * wx + r[4] * wy;
+                            const double margin = move + 1e-9 * (1 + std::fabs(px) + std::fabs(py) + std::fabs(o.pose.pos.x) +
+                                                                 std::fabs(o.pose.pos.y) + o.half.x + o.half.y);
+                            const double ex = std::fabs(lx) - o.half.x, ey = std::fabs(ly) - o.half.y;
+                            const double out = std::hypot(std::max(ex, 0.0), std::max(ey, 0.0));
+                            if ((ex <= -margin && ey <= -margin) || out <= body[i].radius - margin) fl.hit[c] = 1;
+                        }
+                    }
+                }
+                any = any || fl.hit[c];
+            }
+            if (any) first_link[li] = std::move(fl);
+        }
+    }
+
+    // Whether the first-link table of the level says that q collides (init_first_link).
+    [[gnu::always_inline]] bool first_link_hit(const Model& m, std::size_t level_index, const double* joints) const {
+        const FirstLink& fl = first_link[level_index];
+        if (!fl.cells) return false;
+        const double t = (joints[fl.coordinate] - fl.lo) * fl.cells_per_unit;
+        if (!(t >= 0 && t < fl.cell_count) || !fl.hit[static_cast<std::size_t>(t)]) return false;
+        // Callers may move the fixed base between queries: the table holds for the one it was built for.
+        const Pose& p = m.chain.base_pose;
+        return p.rot.m[0] == fl.base[0] && p.rot.m[1] == fl.base[1] && p.rot.m[3] == fl.base[2] &&
+               p.rot.m[4] == fl.base[3] && p.pos.x == fl.base[4] && p.pos.y == fl.base[5];
     }
 
     void init_lanes(const Model& m) {
@@ -217,6 +339,7 @@ struct NativeChecker::Impl {
             o.pos[0] = ob.pose.pos.x, o.pos[1] = ob.pose.pos.y, o.pos[2] = ob.pose.pos.z;
             o.half[0] = ob.half.x, o.half[1] = ob.half.y, o.half[2] = ob.half.z;
             o.outer = box_outer[k], o.inner = box_inner[k];
+            o.radius = ob.radius;
             lane_obstacles.push_back(o);
         }
         lane_candidates.resize(obstacles.size());
@@ -446,16 +569,31 @@ struct NativeChecker::Impl {
         body_box[i] = bounds(s);
     }
 
-    // The obstacle hit by body i (placed), or kNone.
+    // overlap() for a body placed by place_body2 (a disk or capsule at z = 0) in a planar scene.
+    [[gnu::always_inline]] bool overlap2(const np::Shape& s, std::size_t k) const {
+        const np::Shape& o = obstacles[k];
+        if (o.kind != ShapeKind::Box) return np::overlap(s, o);
+        return aligned[k] ? np::segment_box_within_planar<true>(s.a, s.b, o.pose, o.half, s.radius)
+                          : np::segment_box_within_planar(s.a, s.b, o.pose, o.half, s.radius);
+    }
+
+    // The obstacle hit by body i (placed), or kNone. kPlanar (placed by place_body2): every
+    // box, the body's and the obstacles', spans z = 0 (checked at construction), so the z
+    // overlap is certain and is not tested.
+    template <bool kPlanar>
     [[gnu::always_inline]] std::uint32_t hit_obstacle(std::uint32_t i) {
         const np::Shape& s = body[i];
         const Aabb& q = body_box[i];
         if (linear) {
             const std::size_t n = olx.size();
-            for (std::size_t k = 0; k < n; ++k)
-                if (olx[k] <= q.hi.x && q.lo.x <= ohx[k] && oly[k] <= q.hi.y && q.lo.y <= ohy[k] &&
-                    olz[k] <= q.hi.z && q.lo.z <= ohz[k] && overlap(s, k))
+            for (std::size_t k = 0; k < n; ++k) {
+                if (!(olx[k] <= q.hi.x && q.lo.x <= ohx[k] && oly[k] <= q.hi.y && q.lo.y <= ohy[k])) continue;
+                if constexpr (kPlanar) {
+                    if (overlap2(s, k)) return static_cast<std::uint32_t>(k);
+                } else if (olz[k] <= q.hi.z && q.lo.z <= ohz[k] && overlap(s, k)) {
                     return static_cast<std::uint32_t>(k);
+                }
+            }
             return kNone;
         }
         std::uint32_t which = kNone;
@@ -482,9 +620,8 @@ struct NativeChecker::Impl {
     // Whether the level takes the planar path (the fixed base pose is read per call: callers
     // may move it between queries).
     bool planar_path(const Model& m, std::size_t level_index) const {
-        const Level& l = m.levels[level_index];
-        return planar_fk && (l.base != BaseMode::None || flat(m.chain.base_pose)) && l.base != BaseMode::R3 &&
-               l.base != BaseMode::SE3;
+        const std::uint8_t p = level_planar[level_index];
+        return p == kPlanarAlways || (p == kPlanarIfFlatBase && flat(m.chain.base_pose));
     }
 
     // Forward kinematics fused with the obstacle test: each link frame is computed when its
@@ -509,7 +646,11 @@ struct NativeChecker::Impl {
     // A pose that keeps the plane z = 0 in place (a rotation about z, no z offset).
     static bool flat(const Pose& p) {
         const double* r = p.rot.m;
-        return p.pos.z == 0 && r[2] == 0 && r[5] == 0 && r[6] == 0 && r[7] == 0 && r[8] == 1;
+        // Exact comparisons with 0 in one branch: either zero's sign bit shifted out.
+        std::uint64_t z[5];
+        std::memcpy(&z[0], &p.pos.z, 8), std::memcpy(&z[1], &r[2], 8), std::memcpy(&z[2], &r[5], 8);
+        std::memcpy(&z[3], &r[6], 8), std::memcpy(&z[4], &r[7], 8);
+        return ((z[0] | z[1] | z[2] | z[3] | z[4]) << 1) == 0 && r[8] == 1;
     }
 
     // kPlanar: the chain stays in the plane (checked at construction), so frames keep the upper
@@ -519,7 +660,10 @@ struct NativeChecker::Impl {
     bool collide_impl(const Model& m, std::size_t level_index, const double* q, Contact* contact) {
         const Level& level = m.levels[level_index];
         const Chain& chain = m.chain;
-        const double* joints = q + joint_offset(level.base);
+        const double* joints = q + level_joint_offset[level_index];
+        if constexpr (kPlanar && !kWantContact) {
+            if (first_link_hit(m, level_index, joints)) return true;
+        }
         const double* r = reach[level_index].data();
         const std::uint32_t begin = level.body_begin, end = level.body_end;
         const bool has_pairs = level.pair_begin < level.pair_end;
@@ -572,7 +716,7 @@ struct NativeChecker::Impl {
             if constexpr (kPlanar) place_body2(i, frames2[f]);
             else place_body(i, frames[f]);
             if (clear) continue;
-            const std::uint32_t which = hit_obstacle(i);
+            const std::uint32_t which = hit_obstacle<kPlanar>(i);
             if (which != kNone) {
                 if constexpr (kWantContact) *contact = {false, i, which};
                 return true;
@@ -603,33 +747,35 @@ NativeChecker::NativeChecker(NativeChecker&&) noexcept = default;
 NativeChecker& NativeChecker::operator=(NativeChecker&&) noexcept = default;
 
 std::int64_t NativeChecker::first_collision(std::size_t level, std::span<const double> configs) {
-    const Level& l = model_->levels[level];
-    const std::size_t stride = l.stride;
-    // A level without coordinates has exactly one configuration.
-    const std::size_t count = stride ? configs.size() / stride : 1;
-    const bool planar = impl_->planar_path(*model_, level);
+    Impl& im = *impl_;
+    const std::size_t stride = model_->levels[level].stride;
+    const bool planar = im.planar_path(*model_, level);
     const auto scalar = [&](std::size_t from, std::size_t n) {
-        return planar ? impl_->first<true>(*model_, level, configs.data() + from * stride, n, stride)
-                      : impl_->first<false>(*model_, level, configs.data() + from * stride, n, stride);
+        return planar ? im.first<true>(*model_, level, configs.data() + from * stride, n, stride)
+                      : im.first<false>(*model_, level, configs.data() + from * stride, n, stride);
     };
-    std::int64_t hit = -1;
-    if (count >= 2 && impl_->lane_first && impl_->lane_level_ok[level]) {
-        std::int32_t& rate = impl_->first_hit_rate[level];
-        std::size_t from = 0;
-        if (rate > 2048) {
-            hit = scalar(0, 1);
-            from = 1;
+    // A level without coordinates has exactly one configuration. Two or more: no division yet,
+    // since a level whose batches usually end at their first configuration needs no count.
+    const bool several = stride && configs.size() >= 2 * stride;
+    if (several && im.lane_first && im.lane_level_ok[level]) {
+        std::int32_t& rate = im.first_hit_rate[level];
+        const std::size_t from = rate > 2048 ? 1 : 0;
+        if (from && scalar(0, 1) == 0) {
+            rate += (4096 - rate) / 16;
+            ++checks_;
+            return 0;
         }
-        if (hit < 0) {
-            const std::int64_t h = count - from >= 2 ? impl_->first_lanes(*model_, level, configs.data() + from * stride,
-                                                                          count - from, stride, planar)
-                                                     : scalar(from, count - from);
-            hit = h < 0 ? -1 : h + static_cast<std::int64_t>(from);
-        }
+        const std::size_t count = configs.size() / stride;
+        const std::int64_t h = count - from >= 2 ? im.first_lanes(*model_, level, configs.data() + from * stride,
+                                                                  count - from, stride, planar)
+                                                 : scalar(from, count - from);
+        const std::int64_t hit = h < 0 ? -1 : h + static_cast<std::int64_t>(from);
         rate += ((hit == 0 ? 4096 : 0) - rate) / 16;
-    } else {
-        hit = scalar(0, count);
+        checks_ += hit < 0 ? count : static_cast<std::size_t>(hit) + 1;
+        return hit;
     }
+    const std::size_t count = stride ? configs.size() / stride : 1;
+    const std::int64_t hit = scalar(0, count);
     checks_ += hit < 0 ? count : static_cast<std::size_t>(hit) + 1;
     return hit;
 }
