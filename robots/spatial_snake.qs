@@ -16,7 +16,9 @@
 # head poses it found. The trees of every sequence either get through quickly or stall (the
 # timings are bimodal); see EXPERIMENTS.md, Scene calibration, for what was tried: a 2 m pipe
 # with a 0.2 m helix (the previous calibration) was solved by no sequence within 15-40 s, and an
-# explicit small range (`--set step=0.4`) made plain RRT as fast as any QRRT sequence.
+# explicit small range (`--set step=0.4`) made plain RRT as fast as any QRRT sequence. With
+# `--extend partial` (a blocked step keeps its free part; not the paper's algorithm, so not the
+# file's default) the full level follows the SE3 tree into the pipe far more often: EXPERIMENTS.md.
 #
 # Projections (figure 9): R3 (a sphere of radius 0.06 in the head), SE3 (the head alone), SE3R2
 # (the head and two links): 2^3 = 8 sequences.
