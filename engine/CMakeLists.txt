@@ -7,18 +7,19 @@ add_library(qs_engine STATIC
   qrrt.cpp
   atomic_file.cpp
   nearest.cpp
+  nearest_keys_sse2.cpp
   kinematics.cpp
   narrowphase.cpp
   broadphase.cpp
   collision.cpp
   collision_lanes_sse2.cpp
 )
-# The collision checker's lane path for wider registers, one translation unit per instruction
-# set, entered only after a run-time CPU check (collision.cpp): the rest of the build, and so
-# the program on a CPU without them, stays plain x86-64.
+# The collision checker's lane path and the nearest index's key kernel for wider registers, one
+# translation unit per instruction set, entered only after a run-time CPU check (collision.cpp,
+# nearest.cpp): the rest of the build, and so the program on a CPU without them, stays plain x86-64.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  target_sources(qs_engine PRIVATE collision_lanes_avx2.cpp collision_lanes_avx512.cpp)
-  set_source_files_properties(collision_lanes_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  target_sources(qs_engine PRIVATE collision_lanes_avx2.cpp collision_lanes_avx512.cpp nearest_keys_avx2.cpp)
+  set_source_files_properties(collision_lanes_avx2.cpp nearest_keys_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
   set_source_files_properties(collision_lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
   target_compile_definitions(qs_engine PRIVATE QS_WIDE_LANES=1)
 endif()

@@ -9,6 +9,8 @@
 #include <numbers>
 #include <utility>
 
+#include "engine/collision.hpp"
+
 // The lower bound of the metric over a kd node's bounding box (in storage coordinates).
 //
 // Each coordinate k gets an offset: how far the query must move along k to enter the box's
@@ -324,6 +326,41 @@ NearestIndex::NearestIndex(const Metric& metric, const std::vector<double>* poin
         if (layout_ == Layout::Generic) joints_wrap_ = false;
     }
     float_layout_ = float_ok_ = layout_ == Layout::Joints && !joints_wrap_;
+    flat_live_ = float_layout_;
+    // AVX-512 has no key kernel of its own: 16 lanes would leave most of a small leaf's empty.
+    const SimdIsa isa = default_simd();
+    set_simd(isa == SimdIsa::Avx512 ? SimdIsa::Avx2 : isa);
+}
+
+bool NearestIndex::set_simd(SimdIsa isa) {
+    static_assert(kBucket == nearest_keys::kChunk, "the key kernel reads buckets");
+    switch (isa) {
+        case SimdIsa::Scalar:
+        case SimdIsa::Sse2:
+            keys_ = nearest_keys::keys_sse2;
+            isa_ = SimdIsa::Sse2;
+            break;
+#ifdef QS_WIDE_LANES
+        case SimdIsa::Avx2:
+            if (!simd_supported(SimdIsa::Avx2)) return false;
+            keys_ = nearest_keys::keys_avx2;
+            isa_ = isa;
+            break;
+#endif
+        default: return false;
+    }
+    // Where the flat scan stopped beating the kd-tree (R^2 to R^8, uniform points and queries,
+    // BENCHMARKS.md): with AVX2 about 450 ids at stride 2, 1500 at 5, 4500 at 8, as the kd-tree's
+    // pruning weakens with the dimension; SSE2 scans at half the speed.
+    const std::size_t per = isa_ == SimdIsa::Avx2 ? 64 : 16;
+    flat_max_ = float_layout_ ? static_cast<std::uint32_t>(std::min<std::size_t>(kFlatMax, per * stride_ * stride_)) : 0;
+    if (inserted_ > flat_max_) drop_flat();
+    return true;
+}
+
+void NearestIndex::drop_flat() {
+    flat_live_ = false;
+    std::vector<float>().swap(flat_);  // (`flat_ = {}` would keep the capacity)
 }
 
 void NearestIndex::reserve(std::size_t nodes) {
@@ -332,6 +369,7 @@ void NearestIndex::reserve(std::size_t nodes) {
     nodes_.reserve(2 * leaves);
     boxes_.reserve(4 * leaves * stride_);
     bucket_ids_.reserve(leaves * kBucket);
+    // (Not the flat copy: planners reserve for more nodes than most trees reach.)
     if (float_layout_) bucket_f_.reserve(leaves * kBucket * stride_);
     erased_bits_.reserve(nodes / 64 + 1);
 }
@@ -341,6 +379,8 @@ void NearestIndex::clear() {
     boxes_.clear();
     bucket_ids_.clear();
     bucket_f_.clear();
+    flat_.clear();
+    flat_live_ = float_layout_;
     float_ok_ = float_layout_;
     free_nodes_.clear();
     free_buckets_.clear();
@@ -353,7 +393,7 @@ std::size_t NearestIndex::memory_bytes() const {
     return sizeof(*this) + nodes_.capacity() * sizeof(Node) + boxes_.capacity() * sizeof(float) +
            (bucket_ids_.capacity() + free_nodes_.capacity() + free_buckets_.capacity() +
             scratch_ids_.capacity() + block_begin_.capacity() + block_end_.capacity()) * sizeof(std::uint32_t) +
-           erased_bits_.capacity() * sizeof(std::uint64_t) + bucket_f_.capacity() * sizeof(float) +
+           erased_bits_.capacity() * sizeof(std::uint64_t) + (bucket_f_.capacity() + flat_.capacity()) * sizeof(float) +
            wrapped_.capacity() + metric_.kind.capacity() + metric_.block.capacity() + metric_.block_is_quat.capacity() +
            (metric_.block_weight.capacity() + metric_.lower.capacity() + metric_.upper.capacity()) * sizeof(double);
 }
@@ -387,9 +427,11 @@ std::uint32_t NearestIndex::new_bucket() {
 
 void NearestIndex::put(std::uint32_t bucket, std::uint32_t slot, std::uint32_t id) {
     bucket_ids_[static_cast<std::size_t>(bucket) * kBucket + slot] = id;
-    if (!float_layout_) return;
+    if (float_layout_) put_floats(bucket_f_.data() + static_cast<std::size_t>(bucket) * kBucket * stride_ + slot, id);
+}
+
+void NearestIndex::put_floats(float* c, std::uint32_t id) {
     const double* p = points_->data() + static_cast<std::size_t>(id) * stride_;
-    float* c = bucket_f_.data() + static_cast<std::size_t>(bucket) * kBucket * stride_ + slot;
     for (std::size_t k = 0; k < stride_; ++k) {
         // Beyond the float filter's range (see JointsFloat): queries take the double kernel.
         if (!(std::fabs(p[k]) <= 1e30)) {
@@ -542,6 +584,11 @@ void NearestIndex::insert(std::uint32_t id) {
     assert(points_->size() >= (static_cast<std::size_t>(id) + 1) * stride_);
     if (erased_bits_.size() * 64 <= id) erased_bits_.push_back(0);
     ++inserted_;
+    if (flat_live_ && inserted_ > flat_max_) drop_flat();
+    if (flat()) {
+        if (id % kBucket == 0) flat_.resize(flat_.size() + kBucket * stride_);
+        put_floats(flat_.data() + static_cast<std::size_t>(id / kBucket) * kBucket * stride_ + id % kBucket, id);
+    }
     if (root_ == kNone) {
         std::array<std::uint32_t, 1> one = {id};
         root_ = build(one.data(), one.data() + 1);
@@ -596,6 +643,11 @@ void NearestIndex::erase(std::uint32_t id) {
     if (word & bit) return;
     word |= bit;
     ++erased_;
+    // An infinite key: never the flat scan's smallest while a live node is left (see scan_floats).
+    if (flat()) {
+        float* c = flat_.data() + static_cast<std::size_t>(id / kBucket) * kBucket * stride_ + id % kBucket;
+        for (std::size_t k = 0; k < stride_; ++k) c[k * kBucket] = kInfF;
+    }
 }
 
 std::size_t NearestIndex::depth() const {
@@ -665,22 +717,39 @@ struct JointsFilter {
     static constexpr float kFloatMax = std::numeric_limits<float>::max();
     double qnorm2_u;    // 2u|q|
     double growth;      // bounds (1 + u)^(n+1), with the margin
+    double alone_k1, alone_k2, alone_g;  // see alone_threshold
+    bool usable = true;  // the query's floats are within the derivation's range
     float qf[kMaxStride];
 
-    JointsFilter(const double* q, std::size_t n) {
+    // slack: Best::slack, for alone_threshold.
+    JointsFilter(const double* q, std::size_t n, double slack) {
         double s = 0;
         for (std::size_t k = 0; k < n; ++k) {
             s += q[k] * q[k];
             qf[k] = static_cast<float>(q[k]);
+            usable = usable && std::fabs(q[k]) <= 1e30;
         }
         qnorm2_u = 2 * 0x1p-24 * std::sqrt(s) * (1 + 1e-12);
         growth = (1 + 1e-12) / (1 - static_cast<double>(n + 1) * 0x1p-24);
+        const double q0 = qnorm2_u + 1e-40, up = (1 + 0x1p-23) * (1 + 3e-15), th = (1 + 0x1p-24) * (1 + 1e-15);
+        alone_k1 = up * (1 + 1e-12) * th * (1 + 1e-15);
+        alone_k2 = (q0 * up * (1 + 1e-12) * th + slack * th + q0) * (1 + 1e-15);
+        alone_g = growth * (1 + 0x1p-22) * (1 + 1e-15);
     }
-    // Whether the query's floats are within the derivation's range.
-    static bool usable(const double* q, std::size_t n) {
-        for (std::size_t k = 0; k < n; ++k)
-            if (!(std::fabs(q[k]) <= 1e30)) return false;
-        return true;
+    // The threshold for the limit that a node whose key is `key` would set if it were the
+    // nearest, without its exact distance. An upper bound of that distance |D|: each rounding of
+    // the key loses at most a relative u (a subnormal square an absolute e), so
+    // key >= (1 - u)^(n+1) |a|^2 - 2ne, and, as above with the signs turned,
+    // |D| (1 - u) <= |a| + 2u|q| + 2e sqrt(n); growth bounds 1 / (1 - u)^(n+1), 1 + 2^-23 bounds
+    // 1 / (1 - u). Then threshold(U + U 1e-12 + slack), the limit as Best::offer sets it, with the
+    // chain's constants folded (alone_k1, alone_k2, alone_g, in the constructor), each rounded up
+    // by a relative 1e-15 or more, which covers the rounding of the folded operations: fewer
+    // dependent operations for the flat scan's lone-candidate test, which waits on them.
+    [[nodiscard]] float alone_threshold(float key) const {
+        const double a = std::sqrt(static_cast<double>(key) * growth + 1e-39);
+        const double big = a * alone_k1 + alone_k2;
+        const double t = big * big * alone_g + 1e-39;
+        return t >= 0.5 * kFloatMax ? std::numeric_limits<float>::infinity() : static_cast<float>(t);
     }
     [[nodiscard]] float threshold(double limit) const {
         if (!(limit < 1e30)) return std::numeric_limits<float>::infinity();
@@ -691,64 +760,103 @@ struct JointsFilter {
     }
 };
 
+// qs::distance on a level of one weight-1 block of linear coordinates: its operations (0 + 1 x
+// sqrt of the squares summed in order), so the same value.
+template <std::size_t N>
+inline double joints_distance(const double* q, const double* p, std::size_t stride) {
+    const std::size_t n = N != 0 ? N : stride;
+    double sum = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double d = p[k] - q[k];
+        sum += d * d;
+    }
+    return std::sqrt(sum);
+}
+
+// Calls f(i) for the slots i < count whose key is at most t, in increasing order, eight keys at a
+// time (keys past the count are infinite, and the count bounds them when t is too); f may lower t.
+template <class F>
+inline void for_kept(const float* keys, std::uint32_t count, const float& t, const F& f) {
+    using v4f = JointsFilter::v4f;
+    for (std::uint32_t base = 0; base < count; base += 8) {
+        const v4f tv = {t, t, t, t};
+        v4f a, b;
+        std::memcpy(&a, keys + base, sizeof a);
+        std::memcpy(&b, keys + base + 4, sizeof b);
+        const auto hit = (a <= tv) | (b <= tv);
+        std::uint64_t h[2];
+        std::memcpy(h, &hit, sizeof h);
+        if ((h[0] | h[1]) == 0) continue;
+        for (std::uint32_t i = base; i < std::min(base + 8, count); ++i)
+            if (keys[i] <= t) f(i);
+    }
+}
+
+// Offers the slots [0, count) of float chunks `coords` that the filter cannot reject, with
+// their exact distances; slot i holds node ids[i] (node i when ids is null). keys: room for
+// count rounded up to a chunk. whole: the slots are all of the index's nodes, ids is null and
+// best is empty; the answer's distance may then be left out (best.id set, best.d not).
+template <std::size_t N, bool whole = false>
+inline void scan_floats(nearest_keys::Fn keys_fn, const JointsFilter& filter, const float* coords,
+                        const std::uint32_t* ids, std::uint32_t count, std::size_t stride, const double* points,
+                        const std::uint64_t* erased, const double* q, Best& best, float* keys) {
+    const std::size_t n = N != 0 ? N : stride;
+    std::uint32_t arg = 0;
+    const float m = keys_fn(coords, count, n, filter.qf, keys, &arg);
+    if (whole && !erased_in(erased, arg)) {
+        // Whether arg is the answer without its exact distance: no other key within the
+        // threshold of an upper bound of that distance (see JointsFilter::alone_threshold).
+        const float t_up = filter.alone_threshold(m);
+        bool alone = true;
+        keys[arg] = kInfF;
+        for_kept(keys, count, t_up, [&](std::uint32_t) { alone = false; });
+        keys[arg] = m;
+        if (alone) {
+            best.id = arg;
+            return;
+        }
+    }
+    float t = filter.threshold(best.limit);
+    if (!(m <= t)) return;
+    const auto offer = [&](std::uint32_t i) {
+        const std::uint32_t id = ids != nullptr ? ids[i] : i;
+        if (!erased_in(erased, id)) best.offer(joints_distance<N>(q, points + static_cast<std::size_t>(id) * n, n), id);
+    };
+    // The slot of the smallest key first: it is nearly always the nearest, and the limit it
+    // sets rejects nearly all the others.
+    offer(arg);
+    t = filter.threshold(best.limit);
+    keys[arg] = kInfF;
+    for_kept(keys, count, t, [&](std::uint32_t i) {
+        offer(i);
+        t = filter.threshold(best.limit);
+    });
+}
+
+// A small tree: every node's key from the flat copy, no kd-tree walk. (Not inlined: its key
+// buffer would enlarge the frame of every query.)
+[[gnu::noinline]] std::int64_t scan_flat(nearest_keys::Fn keys_fn, const JointsFilter& filter, const float* flat,
+                                         std::uint32_t count, std::size_t stride, const double* points,
+                                         const std::uint64_t* erased, const double* q, double slack) {
+    alignas(32) float keys[NearestIndex::kFlatMax];
+    Best best;
+    best.slack = slack;
+    scan_floats<0, true>(keys_fn, filter, flat, nullptr, count, stride, points, erased, q, best, keys);
+    return best.id;
+}
+
 template <std::size_t N>
 struct JointsFloat {
-    using Exact = Kernel<0, 0, false, N>;
-    using v4f = JointsFilter::v4f;
     Shape shape;
     const JointsFilter* filter;
+    nearest_keys::Fn keys_fn;
 
     double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
-        return Exact::box_bound(shape, lo, hi, q, qx);
+        return Kernel<0, 0, false, N>::box_bound(shape, lo, hi, q, qx);
     }
     void leaf(const LeafView& v, const double* q, Best& best) const {
-        const std::size_t n = Exact::stride(shape);
-        alignas(16) float keys[NearestIndex::kBucket];
-        v4f vmin = {kInfF, kInfF, kInfF, kInfF};
-        using v4i = int __attribute__((vector_size(16)));
-        const v4i lanes = {0, 1, 2, 3};
-        const v4i count = {static_cast<int>(v.count), static_cast<int>(v.count), static_cast<int>(v.count),
-                           static_cast<int>(v.count)};
-        const v4f inf = {kInfF, kInfF, kInfF, kInfF};
-        for (std::uint32_t base = 0; base < v.count; base += 8) {
-            v4f acc[2] = {};
-            for (std::size_t k = 0; k < n; ++k) {
-                const float* row = v.coords + k * NearestIndex::kBucket + base;
-                const float qk = filter->qf[k];
-                const v4f qv = {qk, qk, qk, qk};
-                for (int j = 0; j < 2; ++j) {
-                    v4f x;
-                    std::memcpy(&x, row + 4 * j, sizeof x);
-                    const v4f d = x - qv;
-                    acc[j] += d * d;
-                }
-            }
-            for (int j = 0; j < 2; ++j) {
-                const int at = static_cast<int>(base) + 4 * j;
-                const v4i at4 = {at, at, at, at};
-                const v4f key = lanes + at4 < count ? acc[j] : inf;  // slots past the count: never candidates
-                std::memcpy(keys + at, &key, sizeof key);
-                vmin = key < vmin ? key : vmin;
-            }
-        }
-        const float m = std::min(std::min(vmin[0], vmin[1]), std::min(vmin[2], vmin[3]));
-        float t = filter->threshold(best.limit);
-        if (!(m <= t)) return;
-        const auto offer = [&](std::uint32_t i) {
-            const std::uint32_t id = v.ids[i];
-            if (!erased_in(v.erased, id)) best.offer(Exact::distance(shape, q, v.points + static_cast<std::size_t>(id) * n, kInf, kInf), id);
-        };
-        // The slot of the smallest key first: it is nearly always the leaf's nearest, and the
-        // limit it sets rejects nearly all the others.
-        std::uint32_t arg = 0;
-        while (keys[arg] != m) ++arg;
-        offer(arg);
-        t = filter->threshold(best.limit);
-        for (std::uint32_t i = 0; i < v.count; ++i)
-            if (keys[i] <= t && i != arg) {
-                offer(i);
-                t = filter->threshold(best.limit);
-            }
+        alignas(32) float keys[NearestIndex::kBucket];
+        scan_floats<N>(keys_fn, *filter, v.coords, v.ids, v.count, shape.stride, v.points, v.erased, q, best, keys);
     }
 };
 
@@ -862,14 +970,17 @@ std::int64_t NearestIndex::nearest(const double* q) const {
     };
     using Strides = std::index_sequence<1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12>;  // joint-only levels
     using None = std::index_sequence<>;  // the others: the stride read at run time
-    if (float_layout_ && float_ok_ && JointsFilter::usable(q, stride_)) {
-        const JointsFilter filter(q, stride_);
+    if (float_layout_ && float_ok_) {
+        const JointsFilter filter(q, stride_, slack_abs_);
+        if (filter.usable && flat())
+            return scan_flat(keys_, filter, flat_.data(), static_cast<std::uint32_t>(inserted_), stride_, points_->data(),
+                             erased_bits_.data(), q, slack_abs_);
         const auto run_float = [&]<std::size_t... Ns>(std::index_sequence<Ns...>) {
-            const bool fixed = ((stride_ == Ns && (found = search(JointsFloat<Ns>{s, &filter}, q), true)) || ...);
-            if (!fixed) found = search(JointsFloat<0>{s, &filter}, q);
+            const bool fixed = ((stride_ == Ns && (found = search(JointsFloat<Ns>{s, &filter, keys_}, q), true)) || ...);
+            if (!fixed) found = search(JointsFloat<0>{s, &filter, keys_}, q);
             return found;
         };
-        return run_float(Strides{});
+        if (filter.usable) return run_float(Strides{});
     }
     switch (layout_) {
         case Layout::Joints:

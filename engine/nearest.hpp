@@ -5,7 +5,9 @@
 // configuration buffer (stride doubles per node id), reading through the vector on every call, so
 // the vector may grow and reallocate between calls (a node's coordinates must not change once
 // inserted). On joint-only levels without wrapped joints (the arms) the leaves also keep a float
-// copy of their nodes' coordinates, SoA, for a vectorised filter (4 x stride bytes per slot). Leaves are
+// copy of their nodes' coordinates, SoA, for a vectorised filter (4 x stride bytes per slot), and
+// while such a tree is small (up to 16 or 64 x stride^2 ids) a query scans one flat float copy of all nodes
+// with that filter instead of walking the kd-tree (see nearest.cpp). Leaves are
 // fixed-capacity buckets split at the median of their widest weighted coordinate; a subtree that
 // becomes unbalanced (a child holding more than 3/4 of it) is rebuilt at medians, so the depth
 // stays logarithmic whatever the insertion order (a tree advancing along a corridor inserts in
@@ -24,6 +26,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/collision_lanes.hpp"
+#include "engine/nearest_keys.hpp"
 #include "engine/space.hpp"
 
 namespace qs {
@@ -45,8 +49,17 @@ public:
     // Longest root-to-leaf path, for tests and benchmarks.
     [[nodiscard]] std::size_t depth() const;
     void clear();
+    // The float filter's key kernel (joint-only levels): Avx2 where the CPU has it, else the
+    // default build's SSE2 (Scalar and Sse2 both select it); false, and no change, for an
+    // instruction set the CPU lacks or with no kernel of its own. Answers do not depend on it.
+    bool set_simd(SimdIsa isa);
+    [[nodiscard]] SimdIsa simd() const { return isa_; }
 
     static constexpr std::uint32_t kBucket = 32;     // ids per leaf (8 and 16 measured no faster)
+    // Joint-only levels: up to flat_max_ inserted ids (erased ones included; 64 x stride^2 with
+    // the AVX2 kernel, 16 x stride^2 with SSE2, at most kFlatMax), queries scan the flat float
+    // copy instead of the kd-tree.
+    static constexpr std::uint32_t kFlatMax = 4096;
     static constexpr std::size_t kMaxDepth = 128;    // > the balanced depth for 2^32 ids
 
 private:
@@ -67,6 +80,9 @@ private:
     std::uint32_t new_node();
     std::uint32_t new_bucket();
     void put(std::uint32_t bucket, std::uint32_t slot, std::uint32_t id);
+    void put_floats(float* slot, std::uint32_t id);  // slot: row 0 of a chunk of kBucket floats a row
+    [[nodiscard]] bool flat() const { return flat_live_; }
+    void drop_flat();  // the tree outgrew the flat copy: free it for good (until clear())
     void set_box(std::uint32_t node, const std::uint32_t* first, const std::uint32_t* last);
     void grow_box(std::uint32_t node, std::uint32_t id);
     std::uint32_t build(std::uint32_t* first, std::uint32_t* last);
@@ -93,6 +109,13 @@ private:
     std::vector<float> bucket_f_;
     bool float_layout_ = false;
     bool float_ok_ = false;  // no coordinate beyond the filter's range so far
+    // While flat(): every inserted id's floats, in chunks laid out as buckets (id i in chunk
+    // i / kBucket, slot i % kBucket); an erased id's are +infinity. Freed once the tree outgrows it.
+    std::vector<float> flat_;
+    std::uint32_t flat_max_ = 0;  // set by set_simd
+    bool flat_live_ = false;      // flat_ holds every inserted id
+    nearest_keys::Fn keys_ = nullptr;
+    SimdIsa isa_ = SimdIsa::Sse2;
     std::vector<std::uint32_t> free_nodes_, free_buckets_;
     std::vector<std::uint64_t> erased_bits_;
     std::uint32_t root_ = kNone;

@@ -1,14 +1,19 @@
 // The leaf kernels of qs::NearestIndex against brute force at their edges: the float filter of
 // joint-only levels (every stride, near-ties below float resolution, large coordinates, the
 // fallback beyond its range), wrapped joints at the +-pi seam and SE(3) near-antipodal
-// quaternions for the double kernels, with erased nodes throughout.
+// quaternions for the double kernels, with erased nodes throughout. The float filter runs in the
+// flat scan of small trees and in the kd-tree's leaves, with either key kernel (SSE2, AVX2).
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <vector>
+
+#include "engine/collision.hpp"
+#include "engine/nearest_keys.hpp"
 
 #include "engine/nearest.hpp"
 #include "engine/rng.hpp"
@@ -53,9 +58,12 @@ std::int64_t brute(const qs::Metric& m, const std::vector<double>& pts, const st
 
 // Indexes `pts` in id order, then checks `queries` (each stride doubles) against brute force,
 // before and after erasing every third node and then the winners of some queries.
-std::size_t mismatches(const qs::Metric& m, const std::vector<double>& pts, const std::vector<double>& queries) {
+// isa: the key kernel's instruction set (the default one when Scalar).
+std::size_t mismatches(const qs::Metric& m, const std::vector<double>& pts, const std::vector<double>& queries,
+                       qs::SimdIsa isa = qs::SimdIsa::Scalar) {
     const std::size_t n = m.stride(), count = pts.size() / n;
     qs::NearestIndex index(m, &pts);
+    if (isa != qs::SimdIsa::Scalar) REQUIRE(index.set_simd(isa));
     for (std::uint32_t i = 0; i < count; ++i) index.insert(i);
     std::vector<std::uint8_t> erased(count, 0);
     std::size_t bad = 0;
@@ -188,4 +196,248 @@ TEST_CASE("SE(3) near-antipodal quaternions") {
     for (int i = 0; i < 900; ++i) noisy(rots[rng.below(30)], i % 2 == 0 ? 1.0 : -1.0, i % 3 == 0 ? 1e-9 : 1e-3, pts);
     for (int t = 0; t < 300; ++t) noisy(rots[rng.below(30)], -1.0, t % 2 == 0 ? 0.0 : 1e-6, queries);
     CHECK(mismatches(m, pts, queries) == 0);
+}
+
+namespace {
+
+// The key kernels this CPU can run.
+std::vector<qs::SimdIsa> key_isas() {
+    std::vector<qs::SimdIsa> isas = {qs::SimdIsa::Sse2};
+    if (qs::simd_supported(qs::SimdIsa::Avx2)) isas.push_back(qs::SimdIsa::Avx2);
+    return isas;
+}
+
+// The flat scan's reach for a stride (NearestIndex: 64 x stride^2 ids with AVX2, 16 x with SSE2,
+// at most kFlatMax).
+std::size_t flat_max(std::size_t n, qs::SimdIsa isa) {
+    return std::min<std::size_t>(qs::NearestIndex::kFlatMax, (isa == qs::SimdIsa::Avx2 ? 64 : 16) * n * n);
+}
+
+}  // namespace
+
+TEST_CASE("the key kernels compute the same bits") {
+    if (!qs::simd_supported(qs::SimdIsa::Avx2)) return;
+    qs::Rng rng(26);
+    for (std::size_t n : {1, 3, 7, 8, 12, 13, 20})
+        for (std::uint32_t count : {1u, 7u, 8u, 9u, 31u, 32u, 33u, 100u}) {
+            const std::uint32_t chunks = (count + qs::nearest_keys::kChunk - 1) / qs::nearest_keys::kChunk;
+            std::vector<float> coords(chunks * qs::nearest_keys::kChunk * n), q(n);
+            for (float& c : coords) c = static_cast<float>(rng.uniform(-3, 3));
+            for (float& c : q) c = static_cast<float>(rng.uniform(-3, 3));
+            std::vector<float> a(chunks * qs::nearest_keys::kChunk), b(a.size());
+            std::uint32_t arg_a = 0, arg_b = 0;
+            const float ma = qs::nearest_keys::keys_sse2(coords.data(), count, n, q.data(), a.data(), &arg_a);
+            const float mb = qs::nearest_keys::keys_avx2(coords.data(), count, n, q.data(), b.data(), &arg_b);
+            CAPTURE(n);
+            CAPTURE(count);
+            CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+            CHECK(ma == mb);
+            REQUIRE(arg_a < count);
+            REQUIRE(arg_b < count);
+            CHECK(a[arg_a] == ma);
+            CHECK(b[arg_b] == mb);
+            for (std::uint32_t i = count; i < a.size(); ++i) CHECK(a[i] == INFINITY);
+            for (std::uint32_t i = 0; i < count; ++i) CHECK(a[i] >= ma);
+        }
+}
+
+TEST_CASE("flat scan and kd-tree on both sides of the flat scan's reach, both key kernels") {
+    // Clustered points (a tree near its start) and uniform queries, at the last size the flat
+    // scan covers and the first the kd-tree does.
+    qs::Rng rng(27);
+    for (qs::SimdIsa isa : key_isas())
+        for (std::size_t n : {2, 5, 8})
+            for (std::size_t count : {flat_max(n, isa), flat_max(n, isa) + 1}) {
+                const qs::Metric m = joints(n, -3, 3);
+                std::vector<double> pts, queries;
+                for (std::size_t i = 0; i < count; ++i)
+                    for (std::size_t k = 0; k < n; ++k) pts.push_back(rng.uniform(-0.5, 0.5) + (k == 0 ? -2.0 : 0.0));
+                for (int t = 0; t < 40; ++t)
+                    for (std::size_t k = 0; k < n; ++k) queries.push_back(rng.uniform(-3, 3));
+                CAPTURE(static_cast<int>(isa));
+                CAPTURE(n);
+                CAPTURE(count);
+                CHECK(mismatches(m, pts, queries, isa) == 0);
+            }
+}
+
+TEST_CASE("near-ties in the flat scan and in the kd-tree's leaves, both key kernels") {
+    // As the near-ties case above, at sizes on either side of the flat scan's reach.
+    qs::Rng rng(28);
+    const std::size_t n = 5;
+    for (qs::SimdIsa isa : key_isas())
+        for (std::size_t count : {flat_max(n, isa) - 20, flat_max(n, isa) + 200})
+            for (double scale : {1.0, 1e6}) {
+                const qs::Metric m = joints(n, -3, scale * 4);
+                REQUIRE(m.kind[0] == qs::CoordKind::Linear);
+                std::vector<double> pts, queries, centre(n);
+                for (double& c : centre) c = scale * rng.uniform(-3, 3);
+                for (std::size_t i = 0; i < count; ++i)
+                    for (std::size_t k = 0; k < n; ++k) {
+                        const double eps = std::pow(10.0, -7.0 - static_cast<double>(rng.below(6)));
+                        pts.push_back(centre[k] + scale * eps * static_cast<double>(static_cast<int>(rng.below(9)) - 4));
+                    }
+                for (std::size_t i = 0; i < 30; ++i)  // exact duplicates of earlier ids
+                    pts.insert(pts.end(), pts.begin() + static_cast<std::ptrdiff_t>(n * i),
+                               pts.begin() + static_cast<std::ptrdiff_t>(n * i + n));
+                for (int t = 0; t < 100; ++t)
+                    for (std::size_t k = 0; k < n; ++k)
+                        queries.push_back(t % 2 == 0 ? pts[n * rng.below(count) + k] + scale * 1e-9 * rng.uniform(-1, 1)
+                                                     : centre[k] + scale * rng.uniform(-1, 1));
+                CAPTURE(static_cast<int>(isa));
+                CAPTURE(count);
+                CAPTURE(scale);
+                CHECK(mismatches(m, pts, queries, isa) == 0);
+            }
+}
+
+TEST_CASE("erasures interleaved with inserts, across the flat scan's reach") {
+    // The planner's pattern: nodes erased while the tree grows, the nearest one among them, until
+    // the tree outgrows the flat copy (which is then freed) and queries go to the kd-tree.
+    const std::size_t n = 3;
+    for (qs::SimdIsa isa : key_isas()) {
+        const qs::Metric m = joints(n, -3, 3);
+        qs::Rng rng(29);
+        const std::size_t total = flat_max(n, isa) + 300;
+        std::vector<double> pts;
+        pts.reserve(total * n);
+        std::vector<std::uint8_t> erased;
+        qs::NearestIndex index(m, &pts);
+        REQUIRE(index.set_simd(isa));
+        std::size_t bad = 0;
+        std::vector<double> q(n);
+        for (std::size_t i = 0; i < total; ++i) {
+            for (std::size_t k = 0; k < n; ++k) pts.push_back(rng.uniform(-1, 1));
+            erased.push_back(0);
+            index.insert(static_cast<std::uint32_t>(i));
+            for (double& c : q) c = rng.uniform(-3, 3);
+            const std::int64_t w = index.nearest(q.data());
+            if (w != brute(m, pts, erased, q.data())) ++bad;
+            if (w >= 0 && rng.below(3) == 0) {  // erase the winner: the next best must take over
+                index.erase(static_cast<std::uint32_t>(w));
+                erased[static_cast<std::size_t>(w)] = 1;
+                if (index.nearest(q.data()) != brute(m, pts, erased, q.data())) ++bad;
+            }
+        }
+        for (std::size_t i = 0; i + 1 < total; ++i)  // all but the last
+            if (!erased[i]) {
+                index.erase(static_cast<std::uint32_t>(i));
+                erased[i] = 1;
+            }
+        for (double& c : q) c = rng.uniform(-3, 3);
+        CHECK(index.nearest(q.data()) == static_cast<std::int64_t>(total - 1));
+        CAPTURE(static_cast<int>(isa));
+        CHECK(bad == 0);
+    }
+}
+
+TEST_CASE("a small tree with its last live node erased, and erased nodes nearest to every query") {
+    // In the flat scan an erased node's key is infinite; the live ones must still be found when
+    // every node nearer to the query is erased, and none when all are.
+    const qs::Metric m = joints(4, -3, 3);
+    for (qs::SimdIsa isa : key_isas()) {
+        std::vector<double> pts;
+        for (int i = 0; i < 40; ++i)
+            for (int k = 0; k < 4; ++k) pts.push_back(0.01 * i);  // along the diagonal
+        qs::NearestIndex index(m, &pts);
+        REQUIRE(index.set_simd(isa));
+        for (std::uint32_t i = 0; i < 40; ++i) index.insert(i);
+        const double q[4] = {-1, -1, -1, -1};  // nearest to id 0, then 1, ...
+        for (std::uint32_t i = 0; i < 40; ++i) {
+            CHECK(index.nearest(q) == static_cast<std::int64_t>(i));
+            index.erase(i);
+        }
+        CHECK(index.nearest(q) == -1);
+    }
+}
+
+TEST_CASE("switching the key kernel of a grown index") {
+    // SSE2's flat scan reaches fewer ids than AVX2's: switching to it drops the flat copy, and
+    // switching back does not revive the copy, which no longer holds every node.
+    if (!qs::simd_supported(qs::SimdIsa::Avx2)) return;
+    const std::size_t n = 3, count = flat_max(n, qs::SimdIsa::Sse2) + 50;
+    REQUIRE(count <= flat_max(n, qs::SimdIsa::Avx2));
+    const qs::Metric m = joints(n, -3, 3);
+    qs::Rng rng(30);
+    std::vector<double> pts;
+    for (std::size_t i = 0; i < count + 100; ++i)
+        for (std::size_t k = 0; k < n; ++k) pts.push_back(rng.uniform(-1, 1));
+    std::vector<std::uint8_t> erased(count, 0);
+    qs::NearestIndex index(m, &pts);
+    REQUIRE(index.set_simd(qs::SimdIsa::Avx2));
+    std::size_t bad = 0;
+    const auto check = [&] {
+        for (int t = 0; t < 50; ++t) {
+            const double q[3] = {rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)};
+            if (index.nearest(q) != brute(m, pts, erased, q)) ++bad;
+        }
+    };
+    for (std::uint32_t i = 0; i < count; ++i) index.insert(i);
+    check();
+    REQUIRE(index.set_simd(qs::SimdIsa::Sse2));
+    check();
+    REQUIRE(index.set_simd(qs::SimdIsa::Avx2));
+    for (std::uint32_t i = static_cast<std::uint32_t>(count); i < count + 100; ++i) {
+        index.insert(i);
+        erased.push_back(0);
+    }
+    check();
+    CHECK(bad == 0);
+}
+
+TEST_CASE("near-ties at a distance: nodes on a sphere round the query") {
+    // Many nodes at distances from the query equal to within 1e-9 to 1e-6 (relative), where the
+    // float keys' own rounding (a relative 4e-7 at stride 5) misorders them: the filter's
+    // thresholds must keep every node that may be the nearest, in the flat scan (whose lone-
+    // candidate test skips the exact distance) and in the kd-tree's leaves.
+    const std::size_t n = 5;
+    const qs::Metric m = joints(n, -3, 1000);
+    REQUIRE(m.kind[0] == qs::CoordKind::Linear);
+    for (qs::SimdIsa isa : key_isas())
+        for (std::size_t per : {std::size_t{20}, flat_max(n, isa) / 10 + 30}) {
+            qs::Rng rng(31);
+            std::vector<double> pts, centres;
+            for (int c = 0; c < 12; ++c) {
+                std::vector<double> centre(n);
+                for (double& x : centre) x = rng.uniform(-3, 3) + 20.0 * c;
+                const double r = std::pow(10.0, rng.uniform(-2, 1));
+                for (std::size_t i = 0; i < per; ++i) {
+                    std::vector<double> v(n);
+                    double len = 0;
+                    for (double& x : v) {
+                        x = rng.uniform(-1, 1);
+                        len += x * x;
+                    }
+                    len = std::sqrt(len);
+                    const double deltas[] = {0, 1e-9, -1e-9, 1e-8, -1e-8, 1e-7, -1e-7, 3e-7, -3e-7, 1e-6, -1e-6};
+                    const double scale = r * (1 + deltas[rng.below(11)]) / len;
+                    for (std::size_t k = 0; k < n; ++k) pts.push_back(centre[k] + scale * v[k]);
+                }
+                centres.insert(centres.end(), centre.begin(), centre.end());
+            }
+            CAPTURE(static_cast<int>(isa));
+            CAPTURE(per);
+            CHECK(mismatches(m, pts, centres, isa) == 0);
+        }
+}
+
+TEST_CASE("the flat copy is freed once the tree outgrows it") {
+    // Beyond both kernels' reach the two indexes hold the same kd-tree and nothing else: the
+    // same bytes, whatever each flat copy had grown to before it was dropped.
+    if (!qs::simd_supported(qs::SimdIsa::Avx2)) return;
+    const std::size_t n = 2, count = flat_max(n, qs::SimdIsa::Avx2) + 10;
+    const qs::Metric m = joints(n, -3, 3);
+    qs::Rng rng(32);
+    std::vector<double> pts;
+    for (std::size_t i = 0; i < count * n; ++i) pts.push_back(rng.uniform(-3, 3));
+    qs::NearestIndex a(m, &pts), b(m, &pts);
+    REQUIRE(a.set_simd(qs::SimdIsa::Avx2));
+    REQUIRE(b.set_simd(qs::SimdIsa::Sse2));
+    for (std::uint32_t i = 0; i < count; ++i) {
+        a.insert(i);
+        b.insert(i);
+        if (i + 1 == flat_max(n, qs::SimdIsa::Avx2))  // a still scans its flat copy, b no longer
+            CHECK(a.memory_bytes() >= b.memory_bytes() + (i + 1) * n * sizeof(float));
+    }
+    CHECK(a.memory_bytes() == b.memory_bytes());
 }

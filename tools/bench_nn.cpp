@@ -92,7 +92,8 @@ void measure(const char* space, const char* workload, const qs::Metric& m, const
     std::vector<double> per_query(queries);
     std::vector<std::int64_t> answers(queries);
     // Wall time per query for the median, the batch's CPU time for the mean (the timer calls,
-    // about 20 ns each, are included in both).
+    // about 30 ns each on the machine of BENCHMARKS.md, are included in both); then the untimed
+    // mean, and the speed-up over brute force from it (brute force runs untimed too).
     const double t_all = cpu_ns();
     for (std::size_t i = 0; i < queries; ++i) {
         const auto t0 = Clock::now();
@@ -100,6 +101,14 @@ void measure(const char* space, const char* workload, const qs::Metric& m, const
         per_query[i] = std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
     }
     const double mean = (cpu_ns() - t_all) / static_cast<double>(queries);
+    // The same queries again without the timers, which cost more than a small tree's query.
+    std::uint64_t again = 0;
+    const double t_untimed = cpu_ns();
+    for (std::size_t i = 0; i < queries; ++i) again = again * 31 + static_cast<std::uint64_t>(index.nearest(qs_buf.data() + i * n));
+    const double untimed = (cpu_ns() - t_untimed) / static_cast<double>(queries);
+    std::uint64_t first = 0;
+    for (auto a : answers) first = first * 31 + static_cast<std::uint64_t>(a);
+    if (again != first) ++totals.mismatches;  // the index answers a query the same way every time
     for (auto a : answers) totals.checksum = totals.checksum * 31 + static_cast<std::uint64_t>(a);
     std::nth_element(per_query.begin(), per_query.begin() + static_cast<std::ptrdiff_t>(queries / 2), per_query.end());
     const double median = per_query[queries / 2];
@@ -114,11 +123,11 @@ void measure(const char* space, const char* workload, const qs::Metric& m, const
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.0f", bmean);
         brute = buf;
-        std::snprintf(buf, sizeof buf, "%.1fx", bmean / mean);
+        std::snprintf(buf, sizeof buf, "%.1fx", bmean / untimed);
         ratio = buf;
     }
-    std::printf("| %s | %s | %zu | %.0f | %.0f | %s | %s | %.0f | %.1f | %zu |\n", space, workload, count, median, mean,
-                brute.c_str(), ratio.c_str(), insert_ns,
+    std::printf("| %s | %s | %zu | %.0f | %.0f | %.0f | %s | %s | %.0f | %.1f | %zu |\n", space, workload, count, median,
+                mean, untimed, brute.c_str(), ratio.c_str(), insert_ns,
                 static_cast<double>(index.memory_bytes()) / static_cast<double>(count), index.depth());
     std::fflush(stdout);
 }
@@ -203,14 +212,15 @@ int main(int argc, char** argv) {
     }
     const std::vector<Space> spaces = {
         {"R^8", make_metric(qs::BaseMode::None, 8)},
+        {"R^5", make_metric(qs::BaseMode::None, 5)},  // the 5-link arm
         {"SE(2) x R^4", make_metric(qs::BaseMode::SE2, 4)},
         {"SE(3) x R^4", make_metric(qs::BaseMode::SE3, 4)},
         {"SE(2) x R^1", make_metric(qs::BaseMode::SE2, 1)},  // the narrow_passage level
     };
 
-    std::printf("| space | workload | nodes | query median (ns, wall) | query mean (ns, CPU) | brute force mean (ns, CPU) | "
-                "speed-up | insert mean (ns) | index bytes/node | depth |\n");
-    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf("| space | workload | nodes | query median (ns, wall) | query mean (ns, CPU) | untimed query mean (ns, CPU) | "
+                "brute force mean (ns, CPU) | speed-up | insert mean (ns) | index bytes/node | depth |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     Totals totals;
     for (const Space& s : spaces) {
         if (!only.empty() && only != s.name) continue;
