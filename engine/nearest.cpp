@@ -643,7 +643,7 @@ void NearestIndex::erase(std::uint32_t id) {
     if (word & bit) return;
     word |= bit;
     ++erased_;
-    // An infinite key: never the flat scan's smallest while a live node is left (see scan_floats).
+    // An infinite key: never the flat scan's smallest while a live node is left (see scan_flat).
     if (flat()) {
         float* c = flat_.data() + static_cast<std::size_t>(id / kBucket) * kBucket * stride_ + id % kBucket;
         for (std::size_t k = 0; k < stride_; ++k) c[k * kBucket] = kInfF;
@@ -762,9 +762,7 @@ struct JointsFilter {
 
 // qs::distance on a level of one weight-1 block of linear coordinates: its operations (0 + 1 x
 // sqrt of the squares summed in order), so the same value.
-template <std::size_t N>
-inline double joints_distance(const double* q, const double* p, std::size_t stride) {
-    const std::size_t n = N != 0 ? N : stride;
+inline double joints_distance(const double* q, const double* p, std::size_t n) {
     double sum = 0;
     for (std::size_t k = 0; k < n; ++k) {
         const double d = p[k] - q[k];
@@ -792,71 +790,100 @@ inline void for_kept(const float* keys, std::uint32_t count, const float& t, con
     }
 }
 
-// Offers the slots [0, count) of float chunks `coords` that the filter cannot reject, with
-// their exact distances; slot i holds node ids[i] (node i when ids is null). keys: room for
-// count rounded up to a chunk. whole: the slots are all of the index's nodes, ids is null and
-// best is empty; the answer's distance may then be left out (best.id set, best.d not).
-template <std::size_t N, bool whole = false>
-inline void scan_floats(nearest_keys::Fn keys_fn, const JointsFilter& filter, const float* coords,
-                        const std::uint32_t* ids, std::uint32_t count, std::size_t stride, const double* points,
-                        const std::uint64_t* erased, const double* q, Best& best, float* keys) {
-    const std::size_t n = N != 0 ? N : stride;
+// A small tree: every node's key from the flat copy (ids 0 to count - 1), no kd-tree walk; then
+// the exact distances of the nodes the filter cannot reject. (Not inlined: its key buffer would
+// enlarge the frame of every query.)
+[[gnu::noinline]] std::int64_t scan_flat(nearest_keys::Fn keys_fn, const JointsFilter& filter, const float* flat,
+                                         std::uint32_t count, std::size_t n, const double* points,
+                                         const std::uint64_t* erased, const double* q, double slack) {
+    alignas(32) float keys[NearestIndex::kFlatMax];
     std::uint32_t arg = 0;
-    const float m = keys_fn(coords, count, n, filter.qf, keys, &arg);
-    if (whole && !erased_in(erased, arg)) {
-        // Whether arg is the answer without its exact distance: no other key within the
+    const float m = keys_fn(flat, count, n, filter.qf, keys, &arg);
+    keys[arg] = kInfF;  // arg is offered first, the others below
+    if (!erased_in(erased, arg)) {
+        // arg is the answer, without its exact distance, when no other key is within the
         // threshold of an upper bound of that distance (see JointsFilter::alone_threshold).
-        const float t_up = filter.alone_threshold(m);
         bool alone = true;
-        keys[arg] = kInfF;
-        for_kept(keys, count, t_up, [&](std::uint32_t) { alone = false; });
-        keys[arg] = m;
-        if (alone) {
-            best.id = arg;
-            return;
-        }
+        for_kept(keys, count, filter.alone_threshold(m), [&](std::uint32_t) { alone = false; });
+        if (alone) return arg;
     }
-    float t = filter.threshold(best.limit);
-    if (!(m <= t)) return;
-    const auto offer = [&](std::uint32_t i) {
-        const std::uint32_t id = ids != nullptr ? ids[i] : i;
-        if (!erased_in(erased, id)) best.offer(joints_distance<N>(q, points + static_cast<std::size_t>(id) * n, n), id);
+    Best best;
+    best.slack = slack;
+    const auto offer = [&](std::uint32_t id) {
+        if (!erased_in(erased, id)) best.offer(joints_distance(q, points + static_cast<std::size_t>(id) * n, n), id);
     };
-    // The slot of the smallest key first: it is nearly always the nearest, and the limit it
-    // sets rejects nearly all the others.
+    // The smallest key first: its node is nearly always the nearest, and the limit it sets
+    // rejects nearly all the others.
     offer(arg);
-    t = filter.threshold(best.limit);
-    keys[arg] = kInfF;
+    float t = filter.threshold(best.limit);
     for_kept(keys, count, t, [&](std::uint32_t i) {
         offer(i);
         t = filter.threshold(best.limit);
     });
-}
-
-// A small tree: every node's key from the flat copy, no kd-tree walk. (Not inlined: its key
-// buffer would enlarge the frame of every query.)
-[[gnu::noinline]] std::int64_t scan_flat(nearest_keys::Fn keys_fn, const JointsFilter& filter, const float* flat,
-                                         std::uint32_t count, std::size_t stride, const double* points,
-                                         const std::uint64_t* erased, const double* q, double slack) {
-    alignas(32) float keys[NearestIndex::kFlatMax];
-    Best best;
-    best.slack = slack;
-    scan_floats<0, true>(keys_fn, filter, flat, nullptr, count, stride, points, erased, q, best, keys);
     return best.id;
 }
 
+// The kd-tree's leaves: the same keys as nearest_keys' kernel, but inline and with the stride
+// fixed, eight slots at a time up to the leaf's count; calling the out-of-line kernel per leaf
+// (with either instruction set) made queries on trees of 3000 to 10^4 nodes 10 to 37% slower.
 template <std::size_t N>
 struct JointsFloat {
+    using Exact = Kernel<0, 0, false, N>;
+    using v4f = JointsFilter::v4f;
     Shape shape;
     const JointsFilter* filter;
-    nearest_keys::Fn keys_fn;
 
     double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
-        return Kernel<0, 0, false, N>::box_bound(shape, lo, hi, q, qx);
+        return Exact::box_bound(shape, lo, hi, q, qx);
     }
     void leaf(const LeafView& v, const double* q, Best& best) const {
-        alignas(32) float keys[NearestIndex::kBucket];
-        scan_floats<N>(keys_fn, *filter, v.coords, v.ids, v.count, shape.stride, v.points, v.erased, q, best, keys);
+        const std::size_t n = Exact::stride(shape);
+        alignas(16) float keys[NearestIndex::kBucket];
+        v4f vmin = {kInfF, kInfF, kInfF, kInfF};
+        using v4i = int __attribute__((vector_size(16)));
+        const v4i lanes = {0, 1, 2, 3};
+        const v4i count = {static_cast<int>(v.count), static_cast<int>(v.count), static_cast<int>(v.count),
+                           static_cast<int>(v.count)};
+        const v4f inf = {kInfF, kInfF, kInfF, kInfF};
+        for (std::uint32_t base = 0; base < v.count; base += 8) {
+            v4f acc[2] = {};
+            for (std::size_t k = 0; k < n; ++k) {
+                const float* row = v.coords + k * NearestIndex::kBucket + base;
+                const float qk = filter->qf[k];
+                const v4f qv = {qk, qk, qk, qk};
+                for (int j = 0; j < 2; ++j) {
+                    v4f x;
+                    std::memcpy(&x, row + 4 * j, sizeof x);
+                    const v4f d = x - qv;
+                    acc[j] += d * d;
+                }
+            }
+            for (int j = 0; j < 2; ++j) {
+                const int at = static_cast<int>(base) + 4 * j;
+                const v4i at4 = {at, at, at, at};
+                const v4f key = lanes + at4 < count ? acc[j] : inf;  // slots past the count: never candidates
+                std::memcpy(keys + at, &key, sizeof key);
+                vmin = key < vmin ? key : vmin;
+            }
+        }
+        const float m = std::min(std::min(vmin[0], vmin[1]), std::min(vmin[2], vmin[3]));
+        float t = filter->threshold(best.limit);
+        if (!(m <= t)) return;
+        const auto offer = [&](std::uint32_t i) {
+            const std::uint32_t id = v.ids[i];
+            if (!erased_in(v.erased, id)) best.offer(Exact::distance(shape, q, v.points + static_cast<std::size_t>(id) * n, kInf, kInf), id);
+        };
+        // The slot of the smallest key first: it is nearly always the leaf's nearest, and the
+        // limit it sets rejects nearly all the others.
+        std::uint32_t arg = 0;
+        while (keys[arg] != m) ++arg;
+        offer(arg);
+        t = filter->threshold(best.limit);
+        for (std::uint32_t i = 0; i < v.count; ++i)
+            if (keys[i] <= t && i != arg) {
+                offer(i);
+                t = filter->threshold(best.limit);
+            }
     }
 };
 
@@ -976,8 +1003,8 @@ std::int64_t NearestIndex::nearest(const double* q) const {
             return scan_flat(keys_, filter, flat_.data(), static_cast<std::uint32_t>(inserted_), stride_, points_->data(),
                              erased_bits_.data(), q, slack_abs_);
         const auto run_float = [&]<std::size_t... Ns>(std::index_sequence<Ns...>) {
-            const bool fixed = ((stride_ == Ns && (found = search(JointsFloat<Ns>{s, &filter, keys_}, q), true)) || ...);
-            if (!fixed) found = search(JointsFloat<0>{s, &filter, keys_}, q);
+            const bool fixed = ((stride_ == Ns && (found = search(JointsFloat<Ns>{s, &filter}, q), true)) || ...);
+            if (!fixed) found = search(JointsFloat<0>{s, &filter}, q);
             return found;
         };
         if (filter.usable) return run_float(Strides{});

@@ -49,9 +49,10 @@ public:
     // Longest root-to-leaf path, for tests and benchmarks.
     [[nodiscard]] std::size_t depth() const;
     void clear();
-    // The float filter's key kernel (joint-only levels): Avx2 where the CPU has it, else the
+    // The flat scan's key kernel (joint-only levels): Avx2 where the CPU has it, else the
     // default build's SSE2 (Scalar and Sse2 both select it); false, and no change, for an
-    // instruction set the CPU lacks or with no kernel of its own. Answers do not depend on it.
+    // instruction set the CPU lacks or with no kernel of its own. Answers do not depend on it;
+    // how far the flat scan reaches does.
     bool set_simd(SimdIsa isa);
     [[nodiscard]] SimdIsa simd() const { return isa_; }
 

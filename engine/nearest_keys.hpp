@@ -1,7 +1,7 @@
 #pragma once
-// The float filter's key kernel of qs::NearestIndex (nearest.cpp, JointsFilter): for slots stored
-// as floats in chunks of kChunk (stride rows of kChunk floats each, a leaf's layout), the keys
-// sum_k (p_k - q_k)^2 in float, k in order, one slot per lane. Every build computes the same bits
+// The key kernel of qs::NearestIndex's flat scan of small trees (nearest.cpp, scan_flat and
+// JointsFilter): for slots stored as floats in chunks of kChunk (stride rows of kChunk floats
+// each, a leaf's layout), the keys sum_k (p_k - q_k)^2 in float, k in order, one slot per lane. Every build computes the same bits
 // (the same operations per lane, no FMA), so the instruction set changes the speed, never the
 // filter's verdicts.
 //

@@ -2,7 +2,7 @@
 // joint-only levels (every stride, near-ties below float resolution, large coordinates, the
 // fallback beyond its range), wrapped joints at the +-pi seam and SE(3) near-antipodal
 // quaternions for the double kernels, with erased nodes throughout. The float filter runs in the
-// flat scan of small trees and in the kd-tree's leaves, with either key kernel (SSE2, AVX2).
+// flat scan of small trees (with either key kernel, SSE2 and AVX2) and in the kd-tree's leaves.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
