@@ -16,8 +16,8 @@ namespace qs::nearest_keys {
 
 inline constexpr std::uint32_t kChunk = 32;
 
-// Writes keys[i] for i < count rounded up to kChunk (+infinity past count) and returns the
-// smallest key, with a slot holding it in *arg (count >= 1).
+// Writes keys[i] for i < count rounded up to 8 (+infinity past count) and returns the smallest
+// key, with a slot holding it in *arg (count >= 1). keys needs room for count rounded up to 8.
 using Fn = float (*)(const float* coords, std::uint32_t count, std::size_t stride, const float* q, float* keys,
                      std::uint32_t* arg);
 

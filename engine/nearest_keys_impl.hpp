@@ -27,18 +27,35 @@ float chunks(const float* c, std::uint32_t count, std::size_t stride, const floa
     vf vmin = inf;
     vi vmin_at = {};
     for (std::uint32_t base = 0; base < count; base += kChunk, c += kChunk * n) {
+        // A partial last chunk: its groups of eight slots up to the count only (a tree of a few
+        // nodes would otherwise pay for 32).
+        const std::uint32_t left = count - base;
+        const int groups = left >= kChunk ? kGroups : static_cast<int>((left + 7) / 8) * (8 / kW);
         vf acc[kGroups] = {};
-        for (std::size_t k = 0; k < n; ++k) {
-            const float* row = c + k * kChunk;
-            const float qk = q[k];
-            for (int j = 0; j < kGroups; ++j) {
-                vf x;
-                std::memcpy(&x, row + kW * j, sizeof x);
-                const vf d = x - qk;
-                acc[j] += d * d;
+        if (groups == kGroups) {
+            for (std::size_t k = 0; k < n; ++k) {
+                const float* row = c + k * kChunk;
+                const float qk = q[k];
+                for (int j = 0; j < kGroups; ++j) {
+                    vf x;
+                    std::memcpy(&x, row + kW * j, sizeof x);
+                    const vf d = x - qk;
+                    acc[j] += d * d;
+                }
+            }
+        } else {
+            for (std::size_t k = 0; k < n; ++k) {
+                const float* row = c + k * kChunk;
+                const float qk = q[k];
+                for (int j = 0; j < groups; ++j) {
+                    vf x;
+                    std::memcpy(&x, row + kW * j, sizeof x);
+                    const vf d = x - qk;
+                    acc[j] += d * d;
+                }
             }
         }
-        for (int j = 0; j < kGroups; ++j) {
+        for (int j = 0; j < groups; ++j) {
             const vi at = lane + (static_cast<int>(base) + kW * j);
             const vf key = at <= last ? acc[j] : inf;  // slots past the count: never candidates
             std::memcpy(keys + base + kW * j, &key, sizeof key);

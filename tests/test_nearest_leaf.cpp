@@ -224,7 +224,7 @@ TEST_CASE("the key kernels compute the same bits") {
             std::vector<float> coords(chunks * qs::nearest_keys::kChunk * n), q(n);
             for (float& c : coords) c = static_cast<float>(rng.uniform(-3, 3));
             for (float& c : q) c = static_cast<float>(rng.uniform(-3, 3));
-            std::vector<float> a(chunks * qs::nearest_keys::kChunk), b(a.size());
+            std::vector<float> a((count + 7) / 8 * 8), b(a.size());
             std::uint32_t arg_a = 0, arg_b = 0;
             const float ma = qs::nearest_keys::keys_sse2(coords.data(), count, n, q.data(), a.data(), &arg_a);
             const float mb = qs::nearest_keys::keys_avx2(coords.data(), count, n, q.data(), b.data(), &arg_b);
