@@ -353,7 +353,8 @@ bool NearestIndex::set_simd(SimdIsa isa) {
     // BENCHMARKS.md): with AVX2 about 450 ids at stride 2, 1500 at 5, 4500 at 8, as the kd-tree's
     // pruning weakens with the dimension; SSE2 scans at half the speed.
     const std::size_t per = isa_ == SimdIsa::Avx2 ? 64 : 16;
-    flat_max_ = float_layout_ ? static_cast<std::uint32_t>(std::min<std::size_t>(kFlatMax, per * stride_ * stride_)) : 0;
+    const std::size_t reach = std::min<std::size_t>(kFlatMax, per * stride_ * stride_);
+    flat_max_ = float_layout_ ? static_cast<std::uint32_t>(reach) : 0;
     if (inserted_ > flat_max_) drop_flat();
     return true;
 }
@@ -1000,8 +1001,8 @@ std::int64_t NearestIndex::nearest(const double* q) const {
     if (float_layout_ && float_ok_) {
         const JointsFilter filter(q, stride_, slack_abs_);
         if (filter.usable && flat())
-            return scan_flat(keys_, filter, flat_.data(), static_cast<std::uint32_t>(inserted_), stride_, points_->data(),
-                             erased_bits_.data(), q, slack_abs_);
+            return scan_flat(keys_, filter, flat_.data(), static_cast<std::uint32_t>(inserted_), stride_,
+                             points_->data(), erased_bits_.data(), q, slack_abs_);
         const auto run_float = [&]<std::size_t... Ns>(std::index_sequence<Ns...>) {
             const bool fixed = ((stride_ == Ns && (found = search(JointsFloat<Ns>{s, &filter}, q), true)) || ...);
             if (!fixed) found = search(JointsFloat<0>{s, &filter}, q);

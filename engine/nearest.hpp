@@ -6,8 +6,8 @@
 // the vector may grow and reallocate between calls (a node's coordinates must not change once
 // inserted). On joint-only levels without wrapped joints (the arms) the leaves also keep a float
 // copy of their nodes' coordinates, SoA, for a vectorised filter (4 x stride bytes per slot), and
-// while such a tree is small (up to 16 or 64 x stride^2 ids) a query scans one flat float copy of all nodes
-// with that filter instead of walking the kd-tree (see nearest.cpp). Leaves are
+// while such a tree is small (up to 16 or 64 x stride^2 ids) a query scans one flat float copy
+// of all nodes with that filter instead of walking the kd-tree (see nearest.cpp). Leaves are
 // fixed-capacity buckets split at the median of their widest weighted coordinate; a subtree that
 // becomes unbalanced (a child holding more than 3/4 of it) is rebuilt at medians, so the depth
 // stays logarithmic whatever the insertion order (a tree advancing along a corridor inserts in
