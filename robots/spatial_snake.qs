@@ -18,7 +18,9 @@
 # with a 0.2 m helix (the previous calibration) was solved by no sequence within 15-40 s, and an
 # explicit small range (`--set step=0.4`) made plain RRT as fast as any QRRT sequence. With
 # `--extend partial` (a blocked step keeps its free part; not the paper's algorithm, so not the
-# file's default) the full level follows the SE3 tree into the pipe far more often: EXPERIMENTS.md.
+# file's default) the full level follows the lower trees into the pipe: `qsplan
+# robots/spatial_snake.qs --sequence QRRT_3_6_10 --extend partial` solved 38 of 40 seeds within
+# 30 s (median 0.11 s), plain RRT with the same setting 27 (median 3.5 s); EXPERIMENTS.md.
 #
 # Projections (figure 9): R3 (a sphere of radius 0.06 in the head), SE3 (the head alone), SE3R2
 # (the head and two links): 2^3 = 8 sequences.
