@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "engine/model.hpp"
-
 #include "engine/space.hpp"
 
 namespace qs {
