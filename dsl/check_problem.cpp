@@ -1,7 +1,6 @@
 // The problem: start, goal, sequences and planner settings.
 #include "dsl/checker.hpp"
-#include "engine/fiber_base.hpp"
-#include "engine/motion.hpp"
+#include "engine/setting_names.hpp"
 
 namespace qs::dsl::check {
 

@@ -4,14 +4,6 @@
 
 namespace qs {
 
-const char* to_string(FiberBase base) { return base == FiberBase::Edge ? "edge" : "vertex"; }
-
-std::optional<FiberBase> parse_fiber_base(std::string_view text) {
-    if (text == "vertex") return FiberBase::Vertex;
-    if (text == "edge") return FiberBase::Edge;
-    return std::nullopt;
-}
-
 std::uint32_t random_live(const Tree& tree, Rng& rng) {
     // Rejection keeps the choice uniform over live nodes; dead ones are rare (rejected paths).
     for (int tries = 0; tries < 64; ++tries) {

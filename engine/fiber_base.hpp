@@ -8,19 +8,13 @@
 //           root alone while the tree has no edge. The bases then cover the lower tree's edges,
 //           not only its finitely many vertices.
 // Both draw only from `rng`, so a seed still names one plan.
-#include <optional>
-#include <string_view>
-
 #include "engine/model.hpp"
+#include "engine/setting_names.hpp"
 #include "engine/rng.hpp"
 #include "engine/space.hpp"
 #include "engine/tree.hpp"
 
 namespace qs {
-
-[[nodiscard]] const char* to_string(FiberBase base);
-// "vertex" or "edge"; nullopt otherwise.
-[[nodiscard]] std::optional<FiberBase> parse_fiber_base(std::string_view text);
 
 // A uniformly chosen live node of `tree` (its root when all others are dead).
 [[nodiscard]] std::uint32_t random_live(const Tree& tree, Rng& rng);

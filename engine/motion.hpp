@@ -11,10 +11,8 @@
 #include <cstdint>
 #include <optional>
 #include <span>
-#include <string_view>
 #include <vector>
 
-#include "engine/model.hpp"
 #include "engine/space.hpp"
 
 namespace qs {
@@ -28,14 +26,6 @@ inline constexpr double kFineFactor = 10;
     const double n = std::ceil(distance / step);
     if (!(n >= 1)) return 1;  // also catches NaN
     return n > 1.0e9 ? 1000000000U : static_cast<std::uint32_t>(n);
-}
-
-[[nodiscard]] inline const char* to_string(Extend extend) { return extend == Extend::Partial ? "partial" : "whole"; }
-// "whole" or "partial"; nullopt otherwise.
-[[nodiscard]] inline std::optional<Extend> parse_extend(std::string_view text) {
-    if (text == "whole") return Extend::Whole;
-    if (text == "partial") return Extend::Partial;
-    return std::nullopt;
 }
 
 template <class Checker>

@@ -10,6 +10,7 @@
 
 #include "engine/fiber.hpp"
 #include "engine/fiber_base.hpp"
+#include "engine/setting_names.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/rng.hpp"
 #include "engine/space.hpp"
@@ -265,11 +266,17 @@ TEST_CASE("fiber base: edge mode takes points on live tree edges, vertex mode li
     }
 }
 
-TEST_CASE("fiber base names") {
+TEST_CASE("setting value names: fiber bases and extension") {
     CHECK(qs::parse_fiber_base("vertex") == qs::FiberBase::Vertex);
     CHECK(qs::parse_fiber_base("edge") == qs::FiberBase::Edge);
     CHECK_FALSE(qs::parse_fiber_base("Edge").has_value());
     CHECK_FALSE(qs::parse_fiber_base("").has_value());
     CHECK(std::string(qs::to_string(qs::FiberBase::Edge)) == "edge");
     CHECK(std::string(qs::to_string(qs::FiberBase::Vertex)) == "vertex");
+    CHECK(qs::parse_extend("whole") == qs::Extend::Whole);
+    CHECK(qs::parse_extend("partial") == qs::Extend::Partial);
+    CHECK_FALSE(qs::parse_extend("Partial").has_value());
+    CHECK_FALSE(qs::parse_extend("").has_value());
+    CHECK(std::string(qs::to_string(qs::Extend::Whole)) == "whole");
+    CHECK(std::string(qs::to_string(qs::Extend::Partial)) == "partial");
 }

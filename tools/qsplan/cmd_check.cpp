@@ -4,8 +4,7 @@
 #include <string>
 
 #include "dsl/frontend.hpp"
-#include "engine/fiber_base.hpp"
-#include "engine/motion.hpp"
+#include "engine/setting_names.hpp"
 #include "tools/qsplan/commands.hpp"
 
 namespace qs::cli {

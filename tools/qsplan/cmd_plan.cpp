@@ -18,7 +18,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/collision.hpp"
 #include "engine/fcl_checker.hpp"
-#include "engine/fiber_base.hpp"
+#include "engine/setting_names.hpp"
 #include "engine/qrrt.hpp"
 #include "engine/space.hpp"
 #include "tools/qsplan/commands.hpp"
