@@ -8,6 +8,7 @@ add_library(qs_engine STATIC
   atomic_file.cpp
   nearest.cpp
   nearest_keys_sse2.cpp
+  simd.cpp
   kinematics.cpp
   narrowphase.cpp
   broadphase.cpp

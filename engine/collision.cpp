@@ -33,7 +33,7 @@ namespace {
 // (most fail on x already); up to kMaskObstacles per-axis bit masks (callgrind on kuka_iiwa.qs,
 // 15 obstacles: the scan took a third of the query); beyond, the grid (on spatial_snake.qs, 100
 // obstacles, two-word masks gave looser candidate sets and cost 9% more per query).
-constexpr std::size_t kLinearObstacles = 8;
+constexpr std::size_t kLinearObstacles = lanes::kLinearObstacles;
 constexpr std::size_t kMaskObstacles = 64;
 // At most this many: the reach-ball test (a scan over every obstacle box per test).
 constexpr std::size_t kBallObstacles = 24;
@@ -782,45 +782,6 @@ std::int64_t NativeChecker::first_collision(std::size_t level, std::span<const d
 
 bool NativeChecker::set_simd(SimdIsa isa) { return impl_->set_isa(isa); }
 SimdIsa NativeChecker::simd() const { return impl_->isa; }
-
-bool simd_supported(SimdIsa isa) {
-    switch (isa) {
-        case SimdIsa::Scalar:
-        case SimdIsa::Sse2: return true;
-#ifdef QS_WIDE_LANES
-        case SimdIsa::Avx2: return __builtin_cpu_supports("avx2");
-        case SimdIsa::Avx512: return __builtin_cpu_supports("avx512f");
-#endif
-        default: return false;
-    }
-}
-
-const char* simd_name(SimdIsa isa) {
-    switch (isa) {
-        case SimdIsa::Scalar: return "scalar";
-        case SimdIsa::Sse2: return "sse2";
-        case SimdIsa::Avx2: return "avx2";
-        case SimdIsa::Avx512: return "avx512";
-    }
-    return "?";
-}
-
-SimdIsa default_simd() {
-    static const SimdIsa chosen = [] {
-        // AVX2 even where AVX-512 runs: on the AMD EPYC (Zen 4) this was measured on, 8 lanes
-        // were slower than 4 on every bundled robot (a 512-bit operation costs two 256-bit ones
-        // there, and a batch that stops at a hit wastes more of 8 lanes than of 4).
-        // QS_SIMD=avx512 selects them.
-        // Without AVX2 the scalar path: SSE2's 2 lanes ran more instructions per configuration
-        // than it on every bundled robot (QS_SIMD=sse2 still selects them).
-        const SimdIsa best = simd_supported(SimdIsa::Avx2) ? SimdIsa::Avx2 : SimdIsa::Scalar;
-        if (const char* want = std::getenv("QS_SIMD"))
-            for (SimdIsa i : {SimdIsa::Scalar, SimdIsa::Sse2, SimdIsa::Avx2, SimdIsa::Avx512})
-                if (std::strcmp(want, simd_name(i)) == 0 && simd_supported(i)) return i;
-        return best;
-    }();
-    return chosen;
-}
 
 std::optional<Contact> NativeChecker::find_contact(std::size_t level, const double* q) {
     ++checks_;

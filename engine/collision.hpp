@@ -11,6 +11,7 @@
 
 #include "engine/collision_lanes.hpp"
 #include "engine/model.hpp"
+#include "engine/simd.hpp"
 
 namespace qs {
 
@@ -24,13 +25,6 @@ struct Contact {
 // "body l3 hits box upper" / "body l2 hits body l5 (self-collision)"; round obstacles are
 // "disk" in a plane world and "sphere" in space, as the .qs file calls them.
 [[nodiscard]] std::string describe(const Model& model, const Contact& contact);
-
-// Whether this CPU can run the lane path for `isa` (Scalar and Sse2: always, on x86-64).
-[[nodiscard]] bool simd_supported(SimdIsa isa);
-// AVX2 where the CPU has it, else Scalar, unless the environment variable QS_SIMD names another
-// (scalar, sse2, avx2, avx512; one the CPU lacks is ignored).
-[[nodiscard]] SimdIsa default_simd();
-[[nodiscard]] const char* simd_name(SimdIsa isa);
 
 class NativeChecker {
 public:

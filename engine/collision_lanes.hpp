@@ -13,11 +13,13 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace qs {
+#include "engine/simd.hpp"
 
-enum class SimdIsa : std::uint8_t { Scalar, Sse2, Avx2, Avx512 };
+namespace qs::lanes {
 
-namespace lanes {
+// Up to this many obstacles the checker scans them all (Model::obstacle_mode 0), and the lane
+// path broadcasts their boxes once per call.
+constexpr std::uint32_t kLinearObstacles = 8;
 
 struct Step {  // LinkStep in plain form
     double next_rot[9], next_pos[3];
@@ -98,5 +100,4 @@ std::int64_t first_sse2(const Model& m, const Query& q);
 std::int64_t first_avx2(const Model& m, const Query& q);
 std::int64_t first_avx512(const Model& m, const Query& q);
 
-}  // namespace lanes
-}  // namespace qs
+}  // namespace qs::lanes

@@ -382,10 +382,9 @@ inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std
     return yes;
 }
 
-// Up to this many obstacles (collision.cpp's kLinearObstacles, obstacle_mode 0) the entry point
-// broadcasts their boxes once per call, not once per body and block: AVX2 compares take no
-// broadcast operand, and the broadcasts were a sixth of the planar snake's instructions.
-constexpr std::uint32_t kBroadcastObstacles = 8;
+// With obstacle_mode 0 (at most kLinearObstacles) the entry point broadcasts the boxes once per
+// call, not once per body and block: AVX2 compares take no broadcast operand, and the broadcasts
+// were a sixth of the planar snake's instructions.
 enum : int { kOlx = 0, kOhx, kOly, kOhy, kOlz, kOhz, kPerObstacle };
 
 // Obstacle k against the lanes of body b still in `lanes`; drops the lanes above a hit.
@@ -574,9 +573,9 @@ inline int block(const Model& m, const Query& q, std::size_t c0, const vd* boxes
 }  // namespace
 
 std::int64_t QS_LANES_ENTRY(const Model& m, const Query& q) {
-    vd broadcast[kPerObstacle * kBroadcastObstacles];
+    vd broadcast[kPerObstacle * kLinearObstacles];
     const vd* boxes = nullptr;
-    if (m.obstacle_mode == 0 && m.obstacle_count <= kBroadcastObstacles) {
+    if (m.obstacle_mode == 0 && m.obstacle_count <= kLinearObstacles) {
         for (std::uint32_t k = 0; k < m.obstacle_count; ++k) {
             vd* o = broadcast + kPerObstacle * k;
             o[kOlx] = splat(m.olx[k]), o[kOhx] = splat(m.ohx[k]), o[kOly] = splat(m.oly[k]);

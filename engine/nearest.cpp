@@ -9,8 +9,6 @@
 #include <numbers>
 #include <utility>
 
-#include "engine/collision.hpp"
-
 // The lower bound of the metric over a kd node's bounding box (in storage coordinates).
 //
 // Each coordinate k gets an offset: how far the query must move along k to enter the box's

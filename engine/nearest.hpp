@@ -26,8 +26,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/collision_lanes.hpp"
 #include "engine/nearest_keys.hpp"
+#include "engine/simd.hpp"
 #include "engine/space.hpp"
 
 namespace qs {

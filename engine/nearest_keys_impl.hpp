@@ -14,6 +14,23 @@ constexpr int kGroups = static_cast<int>(kChunk) / kW;  // registers per chunk r
 using vf = float __attribute__((vector_size(4 * kW)));
 using vi = int __attribute__((vector_size(4 * kW)));
 
+// acc[j] += sum_k (row_k - q_k)^2 over a chunk's first groups of kW slots. G: kGroups, fixed so
+// that a full chunk's loop unrolls, or 0 for `groups` read at run time (a partial last chunk).
+template <int G>
+[[gnu::always_inline]] inline void accumulate(const float* c, std::size_t n, const float* q, int groups, vf* acc) {
+    const int g = G != 0 ? G : groups;
+    for (std::size_t k = 0; k < n; ++k) {
+        const float* row = c + k * kChunk;
+        const float qk = q[k];
+        for (int j = 0; j < g; ++j) {
+            vf x;
+            std::memcpy(&x, row + kW * j, sizeof x);
+            const vf d = x - qk;
+            acc[j] += d * d;
+        }
+    }
+}
+
 // N: the stride when fixed at compile time (0: `stride`), so that the row loop unrolls.
 template <std::size_t N>
 float chunks(const float* c, std::uint32_t count, std::size_t stride, const float* q, float* keys,
@@ -32,29 +49,8 @@ float chunks(const float* c, std::uint32_t count, std::size_t stride, const floa
         const std::uint32_t left = count - base;
         const int groups = left >= kChunk ? kGroups : static_cast<int>((left + 7) / 8) * (8 / kW);
         vf acc[kGroups] = {};
-        if (groups == kGroups) {
-            for (std::size_t k = 0; k < n; ++k) {
-                const float* row = c + k * kChunk;
-                const float qk = q[k];
-                for (int j = 0; j < kGroups; ++j) {
-                    vf x;
-                    std::memcpy(&x, row + kW * j, sizeof x);
-                    const vf d = x - qk;
-                    acc[j] += d * d;
-                }
-            }
-        } else {
-            for (std::size_t k = 0; k < n; ++k) {
-                const float* row = c + k * kChunk;
-                const float qk = q[k];
-                for (int j = 0; j < groups; ++j) {
-                    vf x;
-                    std::memcpy(&x, row + kW * j, sizeof x);
-                    const vf d = x - qk;
-                    acc[j] += d * d;
-                }
-            }
-        }
+        if (groups == kGroups) accumulate<kGroups>(c, n, q, groups, acc);
+        else accumulate<0>(c, n, q, groups, acc);
         for (int j = 0; j < groups; ++j) {
             const vi at = lane + (static_cast<int>(base) + kW * j);
             const vf key = at <= last ? acc[j] : inf;  // slots past the count: never candidates
