@@ -14,6 +14,7 @@ add_library(qs_engine STATIC
   broadphase.cpp
   collision.cpp
   collision_lanes_sse2.cpp
+  grown_model.cpp
 )
 # The collision checker's lane path and the nearest index's key kernel for wider registers, one
 # translation unit per instruction set, entered only after a run-time CPU check (collision.cpp,
@@ -31,6 +32,7 @@ set_target_properties(qs_engine PROPERTIES LINKER_LANGUAGE CXX)
 # The FCL reference checker lives in its own library so that only its users pay for FCL and Eigen.
 add_library(qs_fcl STATIC
   fcl_checker.cpp
+  certified_checker.cpp
 )
 target_link_libraries(qs_fcl PUBLIC qs_engine fcl)
 set_target_properties(qs_fcl PROPERTIES LINKER_LANGUAGE CXX)

@@ -61,6 +61,10 @@ struct PlanResult {
     StopReason stop = StopReason::TimeLimit;
     double time_s = 0;            // whole run, shortcutting included
     double simplify_time_s = 0;
+    // Within time_s, not shortcutting: re-checking connected full-level paths at the fine
+    // resolution with the fine checker (FCL by default). A fixed cost of every solved run that
+    // dominates short ones, so benchmarks report it apart.
+    double recheck_time_s = 0;
     std::uint64_t iterations = 0;  // GrowQRRT calls
     std::vector<LevelReport> levels;
     std::uint64_t collision_checks = 0;  // configurations checked, all checkers
@@ -263,6 +267,13 @@ private:
     // The full level just connected: re-check its tree path at the fine resolution. On failure
     // the subtree below the first bad edge dies and the level is no longer connected.
     bool accept_full_path(PlanResult& r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const bool ok = fine_recheck(r);
+        r.recheck_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return ok;
+    }
+
+    bool fine_recheck(PlanResult& r) {
         LevelState<Checker>& L = *levels_.back();
         const auto goal = static_cast<std::uint32_t>(L.goal_node);
         extract_path(L.tree, goal, raw_path_);

@@ -23,6 +23,7 @@ qs_test(test_simd SOURCES test_simd.cpp LIBS qs_engine qs_dsl qs_test_support LA
 add_test(NAME lanes_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols_test.sh $<TARGET_FILE:qs_engine>)
 set_tests_properties(lanes_symbols PROPERTIES LABELS unit)
 qs_test(test_differential SOURCES test_differential.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
+qs_test(test_certified SOURCES test_certified.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
 
 qs_test(test_nearest SOURCES test_nearest.cpp LIBS qs_engine LABEL unit)
 qs_test(test_nearest_leaf SOURCES test_nearest_leaf.cpp LIBS qs_engine LABEL unit)

@@ -33,6 +33,7 @@ RunRecord make(std::uint64_t index, bool solved) {
     r.solved = solved;
     r.stop = solved ? "solved" : "time";
     r.time_s = 0.25 * static_cast<double>(index);
+    r.recheck_time_s = 0.125 * static_cast<double>(index);
     r.iterations = 1000 + index;
     r.nodes = {10, 20};
     r.path_length = solved ? 4.5 : 0;
@@ -49,6 +50,7 @@ TEST_CASE("records round-trip through JSON") {
     CHECK(back->key() == run_key("alpha=0.115", Tool::Qsplan, "QRRT_(2,4)", 3));
     CHECK(back->iterations == r.iterations);
     CHECK(back->time_s == r.time_s);
+    CHECK(back->recheck_time_s == r.recheck_time_s);
     CHECK(back->nodes == r.nodes);
     CHECK(back->sweep == r.sweep);
     CHECK(!record_from_json(nlohmann::json::array()));

@@ -23,6 +23,7 @@
 #include "dsl/frontend.hpp"
 #include "engine/collision.hpp"
 #include "engine/fcl_checker.hpp"
+#include "engine/grown_model.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;
@@ -31,20 +32,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kBand = 1e-9;  // metres
-
-Model grown(const Model& m, double by) {
-    Model g = m;
-    const auto r = [by](double v) { return std::max(0.0, v + by); };
-    const auto h = [&r](Vec3 v) { return Vec3{r(v.x), r(v.y), r(v.z)}; };
-    for (auto& v : g.obstacles.box_half) v = h(v);
-    for (auto& v : g.obstacles.sphere_radius) v = r(v);
-    for (auto& v : g.obstacles.capsule_radius) v = r(v);
-    for (std::size_t i = 0; i < g.bodies.size(); ++i) {
-        if (g.bodies.kind[i] == ShapeKind::Box) g.bodies.half[i] = h(g.bodies.half[i]);
-        else g.bodies.radius[i] = r(g.bodies.radius[i]);
-    }
-    return g;
-}
 
 struct Tally {
     std::size_t configs = 0, colliding = 0, band = 0, wrong = 0;

@@ -148,6 +148,9 @@ TEST_CASE("planar arm around a box: QRRT and plain RRT") {
         CHECK(r.levels[1].nodes + 1 >= r.levels[2].nodes);
         CHECK(r.collision_checks > 0);
         CHECK(r.bytes_per_node >= 4 * sizeof(double) + 5);
+        // The connected path was re-checked once, within the solve time.
+        CHECK(r.recheck_time_s > 0);
+        CHECK(r.recheck_time_s <= r.time_s - r.simplify_time_s);
     }
     SUBCASE("K = 1 (RRT), native checker throughout") {
         const auto r = qs::plan_qrrt(m, trivial(m), m.problem.settings, native);
@@ -370,4 +373,6 @@ TEST_CASE("a wall too thin for the planning resolution: tree paths through it ar
     CHECK(r.rejected_paths >= 1);
     CHECK(r.killed_nodes >= r.rejected_paths);
     CHECK(r.path.empty());
+    CHECK(r.recheck_time_s > 0);  // the rejections' re-checks, though nothing was returned
+    CHECK(r.recheck_time_s <= r.time_s);
 }

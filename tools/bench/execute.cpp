@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/collision.hpp"
+#include "engine/certified_checker.hpp"
 #include "engine/fcl_checker.hpp"
 #include "engine/motion.hpp"
 #include "engine/qrrt.hpp"
@@ -29,6 +30,7 @@ struct Executor::Worker {
     int point = -1;
     std::unique_ptr<NativeChecker> native;
     std::unique_ptr<FclChecker> fcl;
+    std::unique_ptr<CertifiedChecker> fine;  // over *fcl
 };
 
 // Empty when the path in the result file `file` joins start and goal collision-free at the fine
@@ -99,19 +101,21 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
         // Runs come in sweep-point order, so a worker rebuilds its checkers about once per point.
         w.native = std::make_unique<NativeChecker>(p.model);
         w.fcl = std::make_unique<FclChecker>(p.model);
+        w.fine = std::make_unique<CertifiedChecker>(p.model, *w.fcl);
         w.point = static_cast<int>(spec.assignment);
     }
     Settings settings = p.settings;
     settings.seed = spec.seed;
     const Sequence seq = p.sequences[spec.sequence].as_sequence();
     const PlanResult res = options_.fcl_planning ? plan_qrrt(p.model, seq, settings, *w.fcl, *w.fcl, &stop_)
-                                                 : plan_qrrt(p.model, seq, settings, *w.native, *w.fcl, &stop_);
+                                                 : plan_qrrt(p.model, seq, settings, *w.native, *w.fine, &stop_);
     if (res.stop == StopReason::Interrupted) return std::nullopt;
     RunRecord r = start_record(p, spec, options_.ompl_planner);
     r.solved = res.solved;
     r.stop = to_string(res.stop);
     r.time_s = std::max(0.0, res.time_s - res.simplify_time_s);
     r.simplify_time_s = res.simplify_time_s;
+    r.recheck_time_s = res.recheck_time_s;
     r.iterations = res.iterations;
     r.collision_checks = res.collision_checks;
     for (const LevelReport& l : res.levels) r.nodes.push_back(l.nodes);

@@ -34,6 +34,7 @@ json to_json(const RunRecord& r) {
               {"stop", r.stop},
               {"time_s", r.time_s},
               {"simplify_time_s", r.simplify_time_s},
+              {"recheck_time_s", r.recheck_time_s},
               {"iterations", r.iterations},
               {"collision_checks", r.collision_checks},
               {"nodes", r.nodes},
@@ -68,6 +69,7 @@ Expected<RunRecord, std::string> record_from_json(const json& j) {
         r.stop = j.value("stop", std::string());
         r.time_s = j.at("time_s").get<double>();
         r.simplify_time_s = j.value("simplify_time_s", 0.0);
+        r.recheck_time_s = j.value("recheck_time_s", 0.0);
         r.iterations = j.value("iterations", std::uint64_t{0});
         r.collision_checks = j.value("collision_checks", std::uint64_t{0});
         r.nodes = j.value("nodes", std::vector<std::uint64_t>{});

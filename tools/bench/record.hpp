@@ -44,6 +44,7 @@ struct RunRecord {
     std::string stop;               // solved | time | iterations | invalid_path | error
     double time_s = 0;              // solve time, path shortcutting excluded
     double simplify_time_s = 0;
+    double recheck_time_s = 0;      // within time_s: the fine re-check of connected paths (qsplan only)
     std::uint64_t iterations = 0;   // GrowQRRT calls (0 for OMPL runs: it does not report them)
     std::uint64_t collision_checks = 0;
     std::vector<std::uint64_t> nodes;  // per level

@@ -9,11 +9,17 @@ import sys
 
 def main():
     out, scenes = sys.argv[1], sys.argv[2:]
-    print("\nus/node: solve time per tree node (all levels), median over the runs.")
+    print("\nus/node: solve time per tree node (all levels), median over the runs; us/check: solve time per")
+    print("collision check (qsplan's checker calls per configuration, OMPL's state validity calls), median")
+    print("over the runs: the per-iteration speed, apart from how many iterations a seed happens to need.")
+    print("growth only: qsplan's times less its fine re-check of connected paths (recheck_time_s, FCL at a")
+    print("tenth of the resolution: a guarantee OMPL's planners do not give; the bench re-checks OMPL's")
+    print("paths untimed), median over the runs, and OMPL's median over that.")
     print("A ratio marked >= (<=) has OMPL's (qsplan's) median run unsolved at the limit; n/a: both.")
     print("\n| scene | comparison | sequence | limit (s) | qsplan median (s) | OMPL median (s) | OMPL / qsplan "
-          "| qsplan solved | OMPL solved | qsplan us/node | OMPL us/node |")
-    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| qsplan solved | OMPL solved | qsplan us/node | OMPL us/node | qsplan us/check | OMPL us/check "
+          "| qsplan growth only (s) | OMPL / growth only |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for scene in scenes:
         for kind in ("qrrt", "rrt"):
             d = f"{out}/{scene}-{kind}"
@@ -27,14 +33,24 @@ def main():
                     done = [r for r in mine if r["tool"] == tool and "error" not in r]
                     return f"{sum(r['solved'] for r in done)}/{len(done)}"
 
-                def us_per_node(tool):
-                    # Solve time over tree nodes (all levels), median over the runs: the
-                    # planners' throughput, apart from how many nodes a seed happens to need.
-                    xs = sorted(r["time_s"] / max(1, sum(r["nodes"])) * 1e6 for r in mine
+                def median_per(tool, count):
+                    # Solve time over a run's count (tree nodes of all levels, or collision
+                    # checks), median over the runs: the planners' throughput, apart from how
+                    # many nodes or iterations a seed happens to need.
+                    xs = sorted(r["time_s"] / max(1, count(r)) * 1e6 for r in mine
                                 if r["tool"] == tool and "error" not in r)
                     n = len(xs)
                     return (xs[n // 2] + xs[(n - 1) // 2]) / 2 if n else float("nan")
 
+                def us_per_node(tool):
+                    return median_per(tool, lambda r: sum(r["nodes"]))
+
+                def us_per_check(tool):
+                    return median_per(tool, lambda r: r.get("collision_checks", 0))
+
+                growth = sorted(r["time_s"] - r.get("recheck_time_s", 0.0) for r in mine
+                                if r["tool"] == "qsplan" and "error" not in r)
+                g = (growth[len(growth) // 2] + growth[(len(growth) - 1) // 2]) / 2
                 errors = sum(1 for r in mine if "error" in r)
                 # A median at the time limit is an unsolved run: the ratio is then a bound.
                 q_out, o_out = v["qsplan_median"] >= limit, v["ompl_median"] >= limit
@@ -43,7 +59,9 @@ def main():
                 note = f" ({errors} errors)" if errors else ""
                 print(f"| {scene} | {name} | {v['sequence']} | {limit:g} | {v['qsplan_median']:.4f} | "
                       f"{v['ompl_median']:.4f} | {bound}{v['median_ratio']:.1f} | {tally('qsplan')} | "
-                      f"{tally('ompl')}{note} | {us_per_node('qsplan'):.1f} | {us_per_node('ompl'):.1f} |")
+                      f"{tally('ompl')}{note} | {us_per_node('qsplan'):.1f} | {us_per_node('ompl'):.1f} | "
+                      f"{us_per_check('qsplan'):.2f} | {us_per_check('ompl'):.2f} | {g:.4f} | "
+                      f"{bound}{v['ompl_median'] / max(g, 1e-9):.1f} |")
 
 
 if __name__ == "__main__":

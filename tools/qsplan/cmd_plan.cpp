@@ -17,6 +17,7 @@
 #include "dsl/frontend.hpp"
 #include "engine/atomic_file.hpp"
 #include "engine/collision.hpp"
+#include "engine/certified_checker.hpp"
 #include "engine/fcl_checker.hpp"
 #include "engine/setting_names.hpp"
 #include "engine/qrrt.hpp"
@@ -146,6 +147,7 @@ std::string result_json(const Model& m, const Sequence& seq, const Settings& st,
         {"sequence", {{"name", seq.name}, {"levels", names}}},
         {"time_s", r.time_s},
         {"simplify_time_s", r.simplify_time_s},
+        {"recheck_time_s", r.recheck_time_s},
         {"iterations", r.iterations},
         {"seed", st.seed},
         {"checker", a.checker},
@@ -257,8 +259,11 @@ int plan(Args args) {
         }
     }
 
+    // Native planning re-checks its paths with FCL's verdicts, certified natively where it can
+    // (engine/certified_checker.hpp); --checker fcl uses FCL for everything.
+    CertifiedChecker fine(model, fcl);
     const PlanResult r = a.checker == "fcl" ? plan_qrrt(model, *seq, st, fcl, fcl, &g_stop)
-                                            : plan_qrrt(model, *seq, st, native, fcl, &g_stop);
+                                            : plan_qrrt(model, *seq, st, native, fine, &g_stop);
     if (r.stop == StopReason::Interrupted || g_stop.load()) {
         std::fprintf(stderr, "qsplan: interrupted after %.3f s, %llu iterations; no output written\n", r.time_s,
                      static_cast<unsigned long long>(r.iterations));
