@@ -91,14 +91,25 @@ Metric metric_for(const Level& level) {
     }
     for (std::size_t b = 0; b < sq.size(); ++b)
         m.extent += m.block_weight[b] * (m.block_is_quat[b] ? kPi / 2 : std::sqrt(sq[b]));
+    m.euclidean = m.block_weight.size() == 1 && m.block_weight[0] == 1 && !m.block_is_quat[0] &&
+                  std::all_of(m.kind.begin(), m.kind.end(), [](CoordKind k) { return k == CoordKind::Linear; });
     return m;
 }
 
 double distance(const Metric& m, const double* a, const double* b) {
+    const std::size_t n = m.kind.size();
+    if (m.euclidean) {
+        // The loop below for one block of weight 1: 0 + 1 * sqrt(sum) is sqrt(sum), bit for bit.
+        double sum = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double d = b[i] - a[i];
+            sum += d * d;
+        }
+        return std::sqrt(sum);
+    }
     // Blocks are contiguous runs of coordinates, so one pass accumulates each block in turn.
     double total = 0;
     std::size_t i = 0;
-    const std::size_t n = m.kind.size();
     while (i < n) {
         const std::uint8_t blk = m.block[i];
         if (m.block_is_quat[blk]) {
@@ -120,6 +131,10 @@ double distance(const Metric& m, const double* a, const double* b) {
 void interpolate(const Metric& m, const double* a, const double* b, double t, double* out) {
     std::size_t i = 0;
     const std::size_t n = m.kind.size();
+    if (m.euclidean) {
+        for (; i < n; ++i) out[i] = a[i] + t * (b[i] - a[i]);
+        return;
+    }
     while (i < n) {
         switch (m.kind[i]) {
             case CoordKind::Linear: out[i] = a[i] + t * (b[i] - a[i]); ++i; break;

@@ -23,6 +23,10 @@ struct Metric {
     std::vector<std::uint8_t> block_is_quat;
     std::vector<double> lower, upper;    // per storage coordinate (sampling bounds)
     double extent = 0;                   // OMPL's getMaximumExtent: sum of weighted block extents
+    // One linear block of weight 1 and no wrapped coordinate (R^n: the arms, the KUKA, R2 and
+    // R3 levels), for which distance and interpolate take a straight loop with the general
+    // path's operations in its order, so the same bits. Hand-built metrics may leave it false.
+    bool euclidean = false;
 
     [[nodiscard]] std::size_t stride() const { return kind.size(); }
 };

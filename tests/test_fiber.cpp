@@ -177,6 +177,32 @@ TEST_CASE("uniform samples stay in bounds, wrapped angles in [-pi, pi)") {
     CHECK(hi > 3.0);
 }
 
+TEST_CASE("euclidean metrics: the straight loops give the general path's bits") {
+    const qs::Model arm = qs::toy::planar_arm(7, 0.5, 0.05, 3.0, {2});
+    const qs::Model snake = qs::toy::planar_snake(3, 0.3, {});
+    // The arm's levels (R^2 and R^7) take the straight loops; SE(2) x R^3 does not.
+    const qs::Metric fast = qs::metric_for(arm.full_level()), fast2 = qs::metric_for(arm.levels[0]);
+    CHECK(fast.euclidean);
+    CHECK(fast2.euclidean);
+    CHECK_FALSE(qs::metric_for(snake.full_level()).euclidean);
+    for (const qs::Metric* m : {&fast, &fast2}) {
+        qs::Metric general = *m;
+        general.euclidean = false;
+        qs::Rng rng(5);
+        const std::size_t n = m->stride();
+        std::vector<double> a(n), b(n), x(n), y(n);
+        for (int i = 0; i < 2000; ++i) {
+            qs::sample_uniform(*m, rng, a.data());
+            qs::sample_uniform(*m, rng, b.data());
+            CHECK(qs::distance(*m, a.data(), b.data()) == qs::distance(general, a.data(), b.data()));
+            const double t = rng.uniform01();
+            qs::interpolate(*m, a.data(), b.data(), t, x.data());
+            qs::interpolate(general, a.data(), b.data(), t, y.data());
+            CHECK(x == y);
+        }
+    }
+}
+
 namespace {
 
 // A random tree on `level`: node i > 0 hangs from a uniformly chosen earlier node; then one
