@@ -1,5 +1,8 @@
 #include <cstdio>
 #include <string_view>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <vector>
 
 #include "tools/qsplan/commands.hpp"
@@ -18,6 +21,15 @@ constexpr const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+    // The trees and the nearest index grow by doubling their arrays. glibc serves big blocks with
+    // mmap, but once such a block is freed it raises its mmap threshold to that block's size, so
+    // every later, bigger generation of an array comes from the heap, and the generations it
+    // replaced stay resident: peak memory grew by ~149 bytes per R^8 node instead of ~123
+    // (BENCHMARKS.md, memory per node). A fixed threshold keeps big arrays mmapped and returns
+    // each replaced one to the system.
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
     std::vector<std::string_view> args(argv + 1, argv + argc);
     if (args.empty() || args[0] == "--help" || args[0] == "-h") {
         std::fputs(kUsage, args.empty() ? stderr : stdout);
