@@ -68,6 +68,7 @@ struct PlanResult {
     std::uint64_t iterations = 0;  // GrowQRRT calls
     std::vector<LevelReport> levels;
     std::uint64_t collision_checks = 0;  // configurations checked, all checkers
+    std::uint64_t simplify_checks = 0;   // of which while shortcutting
     std::uint16_t stride = 0;            // of the full level
     std::vector<double> path;            // full-level storage coordinates, back to back
     double path_length_raw = 0, path_length = 0;
@@ -160,8 +161,7 @@ public:
         const auto t0 = clock::now();
         const auto deadline = t0 + std::chrono::duration_cast<clock::duration>(
                                        std::chrono::duration<double>(std::clamp(settings_.time_limit, 0.0, 1e8)));
-        const std::uint64_t checks0 = checker_.checks();
-        const std::uint64_t fine0 = fine_.checks();
+        const std::uint64_t checks0 = checks_so_far();
         PlanResult r;
         const std::size_t K = levels_.size();
         StopReason stop = StopReason::Solved;
@@ -192,8 +192,10 @@ public:
             r.path_length_raw = path_length(m, r.path);
             if (settings_.simplify) {
                 const auto s0 = clock::now();
+                const std::uint64_t c0 = checks_so_far();
                 simplify(r);
                 r.simplify_time_s = std::chrono::duration<double>(clock::now() - s0).count();
+                r.simplify_checks = checks_so_far() - c0;
                 if (stop_ && stop_->load(std::memory_order_relaxed)) {
                     r.solved = false;
                     r.stop = StopReason::Interrupted;
@@ -202,8 +204,7 @@ public:
             r.path_length = path_length(m, r.path);
         }
         report_levels(r);
-        r.collision_checks = checker_.checks() - checks0;
-        if (!same_checker()) r.collision_checks += fine_.checks() - fine0;
+        r.collision_checks = checks_so_far() - checks0;
         r.time_s = std::chrono::duration<double>(clock::now() - t0).count();
         return r;
     }
@@ -311,6 +312,11 @@ private:
             r.shortcuts = 0;
             return;
         }
+    }
+
+    // Configurations checked by both checkers (one, when they are the same) since they were made.
+    [[nodiscard]] std::uint64_t checks_so_far() const {
+        return checker_.checks() + (same_checker() ? 0 : fine_.checks());
     }
 
     [[nodiscard]] bool same_checker() const {

@@ -35,6 +35,8 @@ RunRecord make(std::uint64_t index, bool solved) {
     r.time_s = 0.25 * static_cast<double>(index);
     r.recheck_time_s = 0.125 * static_cast<double>(index);
     r.iterations = 1000 + index;
+    r.collision_checks = 5000 + index;
+    r.simplify_checks = 700 + index;
     r.nodes = {10, 20};
     r.path_length = solved ? 4.5 : 0;
     return r;
@@ -51,6 +53,8 @@ TEST_CASE("records round-trip through JSON") {
     CHECK(back->iterations == r.iterations);
     CHECK(back->time_s == r.time_s);
     CHECK(back->recheck_time_s == r.recheck_time_s);
+    CHECK(back->collision_checks == r.collision_checks);
+    CHECK(back->simplify_checks == r.simplify_checks);
     CHECK(back->nodes == r.nodes);
     CHECK(back->sweep == r.sweep);
     CHECK(!record_from_json(nlohmann::json::array()));

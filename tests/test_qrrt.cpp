@@ -151,6 +151,9 @@ TEST_CASE("planar arm around a box: QRRT and plain RRT") {
         // The connected path was re-checked once, within the solve time.
         CHECK(r.recheck_time_s > 0);
         CHECK(r.recheck_time_s <= r.time_s - r.simplify_time_s);
+        // Shortcutting checked edges (with both checkers: FCL re-checks the shortcut path).
+        CHECK(r.simplify_checks > 0);
+        CHECK(r.simplify_checks < r.collision_checks);
     }
     SUBCASE("K = 1 (RRT), native checker throughout") {
         const auto r = qs::plan_qrrt(m, trivial(m), m.problem.settings, native);

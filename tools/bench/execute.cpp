@@ -117,7 +117,9 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
     r.simplify_time_s = res.simplify_time_s;
     r.recheck_time_s = res.recheck_time_s;
     r.iterations = res.iterations;
-    r.collision_checks = res.collision_checks;
+    // Solve checks, as OMPL's validity_checks and as time_s: shortcutting's are apart.
+    r.collision_checks = res.collision_checks - res.simplify_checks;
+    r.simplify_checks = res.simplify_checks;
     for (const LevelReport& l : res.levels) r.nodes.push_back(l.nodes);
     r.path_length = res.solved ? res.path_length : 0.0;
     r.waypoints = res.solved ? res.waypoints() : 0;
@@ -205,6 +207,7 @@ std::optional<RunRecord> Executor::run_ompl(const RunSpec& spec) {
     r.time_s = j.value("time_s", 0.0);
     r.simplify_time_s = j.value("simplify_s", 0.0);
     r.collision_checks = j.value("validity_checks", std::uint64_t{0});
+    r.simplify_checks = j.value("simplify_checks", std::uint64_t{0});
     if (j.contains("nodes_per_level") && j["nodes_per_level"].is_array())
         for (const auto& n : j["nodes_per_level"])
             if (n.is_number_unsigned()) r.nodes.push_back(n.get<std::uint64_t>());

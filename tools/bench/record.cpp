@@ -37,6 +37,7 @@ json to_json(const RunRecord& r) {
               {"recheck_time_s", r.recheck_time_s},
               {"iterations", r.iterations},
               {"collision_checks", r.collision_checks},
+              {"simplify_checks", r.simplify_checks},
               {"nodes", r.nodes},
               {"path_length", r.path_length},
               {"waypoints", r.waypoints}};
@@ -72,6 +73,7 @@ Expected<RunRecord, std::string> record_from_json(const json& j) {
         r.recheck_time_s = j.value("recheck_time_s", 0.0);
         r.iterations = j.value("iterations", std::uint64_t{0});
         r.collision_checks = j.value("collision_checks", std::uint64_t{0});
+        r.simplify_checks = j.value("simplify_checks", std::uint64_t{0});
         r.nodes = j.value("nodes", std::vector<std::uint64_t>{});
         r.path_length = j.value("path_length", 0.0);
         r.waypoints = j.value("waypoints", std::uint64_t{0});

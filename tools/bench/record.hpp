@@ -46,7 +46,8 @@ struct RunRecord {
     double simplify_time_s = 0;
     double recheck_time_s = 0;      // within time_s: the fine re-check of connected paths (qsplan only)
     std::uint64_t iterations = 0;   // GrowQRRT calls (0 for OMPL runs: it does not report them)
-    std::uint64_t collision_checks = 0;
+    std::uint64_t collision_checks = 0;  // during the solve, shortcutting's apart
+    std::uint64_t simplify_checks = 0;
     std::vector<std::uint64_t> nodes;  // per level
     double path_length = 0;         // final path (0 when unsolved)
     std::uint64_t waypoints = 0;
