@@ -323,8 +323,9 @@ NearestIndex::NearestIndex(const Metric& metric, const std::vector<double>* poin
         }
         if (layout_ == Layout::Generic) joints_wrap_ = false;
     }
-    float_layout_ = float_ok_ = layout_ == Layout::Joints && !joints_wrap_;
-    flat_live_ = float_layout_;
+    flat_layout_ = layout_ == Layout::Joints && !joints_wrap_;
+    float_layout_ = float_ok_ = flat_layout_ || ((layout_ == Layout::SE2 || layout_ == Layout::SE3) && !joints_wrap_);
+    flat_live_ = flat_layout_;
     // AVX-512 has no key kernel of its own: 16 lanes would leave most of a small leaf's empty.
     const SimdIsa isa = default_simd();
     set_simd(isa == SimdIsa::Avx512 ? SimdIsa::Avx2 : isa);
@@ -352,7 +353,7 @@ bool NearestIndex::set_simd(SimdIsa isa) {
     // pruning weakens with the dimension; SSE2 scans at half the speed.
     const std::size_t per = isa_ == SimdIsa::Avx2 ? 64 : 16;
     const std::size_t reach = std::min<std::size_t>(kFlatMax, per * stride_ * stride_);
-    flat_max_ = float_layout_ ? static_cast<std::uint32_t>(reach) : 0;
+    flat_max_ = flat_layout_ ? static_cast<std::uint32_t>(reach) : 0;
     if (inserted_ > flat_max_) drop_flat();
     return true;
 }
@@ -379,8 +380,9 @@ void NearestIndex::clear() {
     bucket_ids_.clear();
     bucket_f_.clear();
     flat_.clear();
-    flat_live_ = float_layout_;
+    flat_live_ = flat_layout_;
     float_ok_ = float_layout_;
+    float_abs_max_ = 0;
     free_nodes_.clear();
     free_buckets_.clear();
     erased_bits_.clear();
@@ -438,6 +440,7 @@ void NearestIndex::put_floats(float* c, std::uint32_t id) {
             c[k * kBucket] = 0;
         } else {
             c[k * kBucket] = static_cast<float>(p[k]);
+            float_abs_max_ = std::max(float_abs_max_, std::fabs(p[k]));
         }
     }
 }
@@ -822,6 +825,25 @@ inline void for_kept(const float* keys, std::uint32_t count, const float& t, con
     return best.id;
 }
 
+// A float-filtered leaf's slots that its keys (m the smallest) cannot reject, offered: the slot of
+// the smallest key first (it is nearly always the leaf's nearest, and the limit it sets rejects
+// nearly all the others), then every other slot whose key is within the threshold, which
+// threshold() recomputes as the limit falls.
+template <class Threshold, class Offer>
+inline void offer_kept(const float* keys, std::uint32_t count, float m, const Threshold& threshold, const Offer& offer) {
+    float t = threshold();
+    if (!(m <= t)) return;
+    std::uint32_t arg = 0;
+    while (keys[arg] != m) ++arg;
+    offer(arg);
+    t = threshold();
+    for (std::uint32_t i = 0; i < count; ++i)
+        if (keys[i] <= t && i != arg) {
+            offer(i);
+            t = threshold();
+        }
+}
+
 // The kd-tree's leaves: the same keys as nearest_keys' kernel, but inline and with the stride
 // fixed, eight slots at a time up to the leaf's count; calling the out-of-line kernel per leaf
 // (with either instruction set) made queries on trees of 3000 to 10^4 nodes 10 to 37% slower.
@@ -866,23 +888,109 @@ struct JointsFloat {
             }
         }
         const float m = std::min(std::min(vmin[0], vmin[1]), std::min(vmin[2], vmin[3]));
-        float t = filter->threshold(best.limit);
-        if (!(m <= t)) return;
-        const auto offer = [&](std::uint32_t i) {
+        offer_kept(keys, v.count, m, [&] { return filter->threshold(best.limit); }, [&](std::uint32_t i) {
             const std::uint32_t id = v.ids[i];
             if (!erased_in(v.erased, id)) best.offer(Exact::distance(shape, q, v.points + static_cast<std::size_t>(id) * n, kInf, kInf), id);
+        });
+    }
+};
+
+// SE(2) and SE(3) levels (the snakes, the narrow passage) without wrapped joints: their leaves keep
+// the float copy too, and a leaf scan keys each slot with a float lower bound of its distance,
+//   key = |dp| + w_rot rot + |dj|,  rot = |wrap(d theta)| (SE(2)), sqrt(max(0, 2 - 2|q.p| - c)) (SE(3)),
+// four slots at a time; only slots with key <= limit + E get the exact distance (doubles).
+// Why nothing nearer is lost. sqrt(2 - 2x) <= acos(x) on [0, 1], so with exact arithmetic the key
+// is at most the distance. In floats, with u = 2^-24 and M bounding every |coordinate| of the
+// tree and the query (|quaternion components| <= 1 + u): each converted coordinate is off by at
+// most uM, a difference by 2uM plus its own rounding, a block norm of m <= 256 differences by at
+// most uM sqrt(m)(2m + 8) <= 2^14 uM in all; the SE(2) wrap (2 pi and the compare in floats) by
+// under 20u, and the three-term sum by 2u of itself. For SE(3), |q.p| in floats is off by under
+// 16u, so c = 2^-17 (> 40u) inside the square root keeps rot below sqrt(2 - 2|q.p|) whatever
+// the rounding, and the square root's own rounding is a relative u. So key <= D (1 + 4u) + E0
+// with E0 = 2^15 uM (1 + w_rot) + 64u, and the filter keeps every slot with D <= limit when
+// E = E0 + 8u limit (PoseFilter, rounded up once more). E is 2^-9 M at most: the filter loses
+// nearly nothing of its power on levels whose distances are of order 1.
+struct PoseFilter {
+    using v4f = float __attribute__((vector_size(16)));
+    double e0 = 0;
+    float qf[kMaxStride];
+    PoseFilter(const double* q, std::size_t n, double tree_abs_max, double w_rot) {
+        double m = tree_abs_max;
+        for (std::size_t k = 0; k < n; ++k) {
+            qf[k] = static_cast<float>(q[k]);
+            m = std::max(m, std::fabs(q[k]));
+        }
+        m = std::max(m, 1.0 + 0x1p-20);  // quaternion components
+        e0 = (0x1p15 * 0x1p-24 * m * (1 + w_rot) + 64 * 0x1p-24) * (1 + 1e-12);
+    }
+    [[nodiscard]] float threshold(double limit) const {
+        if (!(limit < 1e30)) return std::numeric_limits<float>::infinity();
+        const double t = (limit * (1 + 8 * 0x1p-24) + e0) * (1 + 0x1p-22);
+        return t >= 1e38 ? std::numeric_limits<float>::infinity() : static_cast<float>(t);
+    }
+};
+
+template <int P, int R>
+struct PoseFloat {
+    using Exact = Kernel<P, R, false, 0>;
+    using v4f = PoseFilter::v4f;
+    Shape shape;
+    const PoseFilter* filter;
+
+    double box_bound(const float* lo, const float* hi, const double* q, const double* qx) const {
+        return Exact::box_bound(shape, lo, hi, q, qx);
+    }
+    void leaf(const LeafView& v, const double* q, Best& best) const {
+        const std::size_t n = shape.stride;
+        alignas(16) float keys[NearestIndex::kBucket];
+        const v4f zero = {0, 0, 0, 0}, inf = {kInfF, kInfF, kInfF, kInfF};
+        const float w = static_cast<float>(shape.w_rot);
+        const auto splat = [](float x) { return v4f{x, x, x, x}; };
+        const auto row = [&](std::size_t k, std::uint32_t base) {
+            v4f x;
+            std::memcpy(&x, v.coords + k * NearestIndex::kBucket + base, sizeof x);
+            return x;
         };
-        // The slot of the smallest key first: it is nearly always the leaf's nearest, and the
-        // limit it sets rejects nearly all the others.
-        std::uint32_t arg = 0;
-        while (keys[arg] != m) ++arg;
-        offer(arg);
-        t = filter->threshold(best.limit);
-        for (std::uint32_t i = 0; i < v.count; ++i)
-            if (keys[i] <= t && i != arg) {
-                offer(i);
-                t = filter->threshold(best.limit);
+        const auto vsqrt = [](v4f x) {
+            return v4f{__builtin_sqrtf(x[0]), __builtin_sqrtf(x[1]), __builtin_sqrtf(x[2]), __builtin_sqrtf(x[3])};
+        };
+        v4f vmin = inf;
+        for (std::uint32_t base = 0; base < v.count; base += 4) {
+            v4f sp = zero, sj = zero;
+            for (std::size_t k = 0; k < static_cast<std::size_t>(P); ++k) {
+                const v4f d = row(k, base) - splat(filter->qf[k]);
+                sp += d * d;
             }
+            v4f rot;
+            if constexpr (R == 1) {
+                const v4f d = row(P, base) - splat(filter->qf[P]);
+                const v4f a = d < zero ? -d : d;
+                const v4f other = splat(static_cast<float>(kTwoPi)) - a;
+                rot = other < a ? other : a;
+            } else {
+                v4f dot = zero;
+                for (std::size_t k = P; k < static_cast<std::size_t>(P) + 4; ++k) dot += row(k, base) * splat(filter->qf[k]);
+                const v4f ad = dot < zero ? -dot : dot;
+                v4f a = splat(2.0f) - splat(2.0f) * ad - splat(0x1p-17f);
+                a = a < zero ? zero : a;
+                rot = vsqrt(a);
+            }
+            for (std::size_t k = shape.joints_begin; k < n; ++k) {
+                const v4f d = row(k, base) - splat(filter->qf[k]);
+                sj += d * d;
+            }
+            v4f key = vsqrt(sp) + splat(w) * rot + vsqrt(sj);
+            for (int i = 0; i < 4; ++i)
+                if (base + static_cast<std::uint32_t>(i) >= v.count) key[i] = kInfF;  // past the count
+            std::memcpy(keys + base, &key, sizeof key);
+            vmin = key < vmin ? key : vmin;
+        }
+        const float m = std::min(std::min(vmin[0], vmin[1]), std::min(vmin[2], vmin[3]));
+        offer_kept(keys, v.count, m, [&] { return filter->threshold(best.limit); }, [&](std::uint32_t i) {
+            const std::uint32_t id = v.ids[i];
+            if (!erased_in(v.erased, id))
+                best.offer(Exact::distance(shape, q, v.points + static_cast<std::size_t>(id) * n, best.limit, best.limit2), id);
+        });
     }
 };
 
@@ -996,7 +1104,7 @@ std::int64_t NearestIndex::nearest(const double* q) const {
     };
     using Strides = std::index_sequence<1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12>;  // joint-only levels
     using None = std::index_sequence<>;  // the others: the stride read at run time
-    if (float_layout_ && float_ok_) {
+    if (flat_layout_ && float_ok_) {
         const JointsFilter filter(q, stride_, slack_abs_);
         if (filter.usable && flat())
             return scan_flat(keys_, filter, flat_.data(), static_cast<std::uint32_t>(inserted_), stride_,
@@ -1007,6 +1115,12 @@ std::int64_t NearestIndex::nearest(const double* q) const {
             return found;
         };
         if (filter.usable) return run_float(Strides{});
+    }
+    if (float_layout_ && float_ok_ && !joints_wrap_ && (layout_ == Layout::SE2 || layout_ == Layout::SE3)) {
+        const PoseFilter filter(q, stride_, float_abs_max_, s.w_rot);
+        bool usable = true;
+        for (std::size_t k = 0; k < stride_; ++k) usable = usable && std::fabs(q[k]) <= 1e30;
+        if (usable) return layout_ == Layout::SE2 ? search(PoseFloat<2, 1>{s, &filter}, q) : search(PoseFloat<3, 2>{s, &filter}, q);
     }
     switch (layout_) {
         case Layout::Joints:

@@ -4,9 +4,10 @@
 // An incremental bucketed kd-tree over the storage coordinates. It indexes the tree's own
 // configuration buffer (stride doubles per node id), reading through the vector on every call, so
 // the vector may grow and reallocate between calls (a node's coordinates must not change once
-// inserted). On joint-only levels without wrapped joints (the arms) the leaves also keep a float
-// copy of their nodes' coordinates, SoA, for a vectorised filter (4 x stride bytes per slot), and
-// while such a tree is small (up to 16 or 64 x stride^2 ids) a query scans one flat float copy
+// inserted). On joint-only, SE(2) and SE(3) levels without wrapped joints (the arms, the KUKA,
+// the snakes) the leaves also keep a float copy of their nodes' coordinates, SoA, for a
+// vectorised filter (4 x stride bytes per slot: a float lower bound of each distance), and
+// while a joint-only tree is small (up to 16 or 64 x stride^2 ids) a query scans one flat float copy
 // of all nodes with that filter instead of walking the kd-tree (see nearest.cpp). Leaves are
 // fixed-capacity buckets split at the median of their widest weighted coordinate; a subtree that
 // becomes unbalanced (a child holding more than 3/4 of it) is rebuilt at medians, so the depth
@@ -108,8 +109,10 @@ private:
     // Joint-only levels without wrapped joints: each bucket's coordinates as floats, SoA (stride
     // rows of kBucket), for the leaf filter (nearest.cpp, JointsFloat).
     std::vector<float> bucket_f_;
-    bool float_layout_ = false;
+    bool float_layout_ = false;  // bucket_f_ is kept: joint-only levels, SE(2) and SE(3) without wrapped joints
+    bool flat_layout_ = false;   // joint-only levels without wrapped joints: the flat scan and JointsFloat
     bool float_ok_ = false;  // no coordinate beyond the filter's range so far
+    double float_abs_max_ = 0;  // the largest |coordinate| in the float copy (PoseFilter's M)
     // While flat(): every inserted id's floats, in chunks laid out as buckets (id i in chunk
     // i / kBucket, slot i % kBucket); an erased id's are +infinity. Freed once the tree outgrows it.
     std::vector<float> flat_;

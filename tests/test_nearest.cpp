@@ -273,7 +273,9 @@ TEST_CASE("sorted insertion stays balanced") {
     }
     CHECK(mismatches == 0);
     CHECK(index.memory_bytes() > 0);
-    CHECK(index.memory_bytes() < count * 64);
+    // Without degenerate splits: under 64 bytes a node for the kd nodes, boxes and ids, plus the
+    // leaves' float copy (4 x stride bytes a slot, buckets at least half full).
+    CHECK(index.memory_bytes() < count * (64 + 2 * 4 * m.stride()));
 }
 
 namespace {

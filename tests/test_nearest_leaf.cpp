@@ -29,6 +29,9 @@ qs::Metric joints(std::size_t n, double lo, double hi, qs::BaseMode base = qs::B
     if (base == qs::BaseMode::SE3) {
         l.lower = {-5, -5, -5, -1, -1, -1, -1};
         l.upper = {5, 5, 5, 1, 1, 1, 1};
+    } else if (base == qs::BaseMode::SE2) {
+        l.lower = {-5, -5, -std::numbers::pi};
+        l.upper = {5, 5, std::numbers::pi};
     }
     l.joint_dofs = static_cast<std::uint16_t>(n);
     for (std::size_t j = 0; j < n; ++j) {
@@ -176,6 +179,51 @@ TEST_CASE("wrapped joints at the seam") {
         queries.insert(queries.end(), {rng.uniform(-2, 2), -kPi + rng.uniform(0, 0.2), rng.uniform(-kPi, kPi),
                                        rng.uniform(-1, 1)});
     CHECK(mismatches(m, pts, queries) == 0);
+}
+
+TEST_CASE("SE(2) and SE(3) levels: near-ties below float resolution, the pose filter's edge") {
+    // As the joint case above, for the pose filter (PoseFloat): nodes around a centre that differ
+    // by 1e-12 to 1e-7 in every coordinate (quaternions renormalised, angles within the seam),
+    // exact duplicates, and queries on and among them; positions at scale 1 and 1e3.
+    qs::Rng rng(31);
+    for (const qs::BaseMode base : {qs::BaseMode::SE2, qs::BaseMode::SE3})
+        for (double scale : {1.0, 1e3}) {
+            const qs::Metric m = joints(3, -3, 3, base);
+            const std::size_t n = m.stride(), pos = base == qs::BaseMode::SE2 ? 2 : 3;
+            std::vector<double> centre(n);
+            for (std::size_t k = 0; k < n; ++k) centre[k] = rng.uniform(-2.5, 2.5) * (k < pos ? scale : 1.0);
+            if (base == qs::BaseMode::SE3) {
+                const qs::Quat r = rng.quaternion();
+                centre[3] = r.x, centre[4] = r.y, centre[5] = r.z, centre[6] = r.w;
+            }
+            const auto near = [&](std::vector<double>& out) {
+                const std::size_t at = out.size();
+                for (std::size_t k = 0; k < n; ++k) {
+                    const double eps = std::pow(10.0, -7.0 - static_cast<double>(rng.below(6)));
+                    out.push_back(centre[k] + (k < pos ? scale : 1.0) * eps * static_cast<double>(static_cast<int>(rng.below(9)) - 4));
+                }
+                if (base == qs::BaseMode::SE3) {
+                    double len = 0;
+                    for (std::size_t k = 3; k < 7; ++k) len += out[at + k] * out[at + k];
+                    for (std::size_t k = 3; k < 7; ++k) out[at + k] /= std::sqrt(len);
+                }
+            };
+            std::vector<double> pts, queries;
+            for (int i = 0; i < 400; ++i) near(pts);
+            for (int i = 0; i < 40; ++i) pts.insert(pts.end(), pts.begin() + n * i, pts.begin() + n * i + n);
+            for (int t = 0; t < 200; ++t) {
+                if (t % 2 == 0) {
+                    const std::size_t i = n * rng.below(400);
+                    queries.insert(queries.end(), pts.begin() + static_cast<std::ptrdiff_t>(i),
+                                   pts.begin() + static_cast<std::ptrdiff_t>(i + n));
+                } else {
+                    near(queries);
+                }
+            }
+            CAPTURE(scale);
+            CAPTURE(static_cast<int>(base));
+            CHECK(mismatches(m, pts, queries) == 0);
+        }
 }
 
 TEST_CASE("SE(3) near-antipodal quaternions") {
