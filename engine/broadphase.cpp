@@ -125,6 +125,66 @@ Grid::Grid(std::span<const Aabb> boxes, bool planar, double cells_per_item)
     }
 }
 
+NearCells::NearCells(std::span<const Aabb> boxes, const Aabb& all, const Aabb& region, double radius, double cell,
+                     std::size_t max_cells) {
+    if (boxes.empty() || boxes.size() > 65535 || !(cell > 0) || !(radius >= 0)) return;
+    // The grown union with a margin: a point beyond it is farther than the radius from every box.
+    const double g = radius * (1 + 1e-9) + 1e-9;
+    far_lo_[0] = all.lo.x - g, far_lo_[1] = all.lo.y - g, far_lo_[2] = all.lo.z - g;
+    far_hi_[0] = all.hi.x + g, far_hi_[1] = all.hi.y + g, far_hi_[2] = all.hi.z + g;
+    const double rlo[3] = {region.lo.x, region.lo.y, region.lo.z}, rhi[3] = {region.hi.x, region.hi.y, region.hi.z};
+    double total = 1;
+    for (int a = 0; a < 3; ++a) {
+        const double ext = rhi[a] - rlo[a];
+        if (!(ext > 0) || !std::isfinite(ext)) return;
+        n_[a] = static_cast<std::uint32_t>(std::clamp(std::ceil(ext / cell), 1.0, 4096.0));
+        total *= n_[a];
+        lo_[a] = rlo[a];
+        inv_[a] = n_[a] / ext;
+        nd_[a] = n_[a];
+    }
+    if (total > static_cast<double>(max_cells)) return;
+    outside_ = n_[0] * n_[1] * n_[2];
+    // A computed cell index may be off by one at a cell face (rounding in (p - lo) * inv): each
+    // cell's list is built for the cell grown by a margin far above that rounding.
+    const double h[3] = {(rhi[0] - rlo[0]) / n_[0], (rhi[1] - rlo[1]) / n_[1], (rhi[2] - rlo[2]) / n_[2]};
+    std::vector<std::vector<std::uint16_t>> lists(outside_);
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        const Aabb& b = boxes[i];
+        const double blo[3] = {b.lo.x, b.lo.y, b.lo.z}, bhi[3] = {b.hi.x, b.hi.y, b.hi.z};
+        std::uint32_t first[3], last[3];
+        bool none = false;
+        for (int a = 0; a < 3; ++a) {
+            const double f = std::floor((blo[a] - radius - lo_[a]) / h[a]) - 1;
+            const double l = std::floor((bhi[a] + radius - lo_[a]) / h[a]) + 1;
+            if (l < 0 || f > n_[a] - 1.0) none = true;
+            first[a] = static_cast<std::uint32_t>(std::clamp(f, 0.0, n_[a] - 1.0));
+            last[a] = static_cast<std::uint32_t>(std::clamp(l, 0.0, n_[a] - 1.0));
+        }
+        if (none) continue;
+        for (std::uint32_t z = first[2]; z <= last[2]; ++z)
+            for (std::uint32_t y = first[1]; y <= last[1]; ++y)
+                for (std::uint32_t x = first[0]; x <= last[0]; ++x) {
+                    const std::uint32_t c[3] = {x, y, z};
+                    double d2 = 0;
+                    for (int a = 0; a < 3; ++a) {
+                        const double margin = 1e-6 * h[a];
+                        const double clo = lo_[a] + c[a] * h[a] - margin, chi = lo_[a] + (c[a] + 1) * h[a] + margin;
+                        const double gap = std::max({blo[a] - chi, clo - bhi[a], 0.0});
+                        d2 += gap * gap;
+                    }
+                    if (d2 <= radius * radius) lists[(z * n_[1] + y) * n_[0] + x].push_back(static_cast<std::uint16_t>(i));
+                }
+    }
+    start_.assign(std::size_t{outside_} + 3, 0);
+    for (std::uint32_t c = 0; c < outside_; ++c) start_[c + 1] = start_[c] + static_cast<std::uint32_t>(lists[c].size());
+    start_[outside_ + 1] = start_[outside_];
+    start_[outside_ + 2] = start_[outside_ + 1] + static_cast<std::uint32_t>(boxes.size());
+    items_.reserve(start_.back());
+    for (const auto& l : lists) items_.insert(items_.end(), l.begin(), l.end());
+    for (std::size_t i = 0; i < boxes.size(); ++i) items_.push_back(static_cast<std::uint16_t>(i));
+}
+
 AxisMasks::AxisMasks(std::span<const Aabb> boxes, int axes)
     : axes_(axes), words_(static_cast<std::uint32_t>(std::max<std::size_t>(1, (boxes.size() + 63) / 64))),
       size_(boxes.size()) {

@@ -140,6 +140,58 @@ private:
     std::vector<Aabb> boxes_;
 };
 
+// NearCells: a uniform grid over a region, each cell listing (in increasing order) the items whose
+// box comes within `radius` of the cell. Every item within `radius` of a point of the cell is
+// listed, so a body inside a ball of that radius around a point p needs the one cell of p: no
+// range of cells, no stamps against an item met twice. Outside the region a point farther than
+// `radius` from every box gets none, any other every item (the region covers the boxes grown by
+// the radius where bodies can be; the rest must stay correct, not fast).
+class NearCells {
+public:
+    NearCells() = default;
+    // `region`: where query points are expected; cells of about `cell` on each side, at most
+    // `max_cells` of them (else the instance stays empty()). `all`: the union of the boxes.
+    NearCells(std::span<const Aabb> boxes, const Aabb& all, const Aabb& region, double radius, double cell,
+              std::size_t max_cells);
+
+    [[nodiscard]] bool empty() const { return start_.empty(); }
+    // The cell of p; outside the region cells() (no item) or cells() + 1 (every item).
+    [[nodiscard]] std::uint32_t cell_of(Vec3 p) const {
+        const double tx = (p.x - lo_[0]) * inv_[0], ty = (p.y - lo_[1]) * inv_[1], tz = (p.z - lo_[2]) * inv_[2];
+        if (!(tx >= 0 && tx < nd_[0] && ty >= 0 && ty < nd_[1] && tz >= 0 && tz < nd_[2])) [[unlikely]]
+            return outside(p);
+        return (static_cast<std::uint32_t>(tz) * n_[1] + static_cast<std::uint32_t>(ty)) * n_[0] +
+               static_cast<std::uint32_t>(tx);
+    }
+    [[nodiscard]] std::uint32_t outside(Vec3 p) const {
+        const bool far = p.x < far_lo_[0] || p.x > far_hi_[0] || p.y < far_lo_[1] || p.y > far_hi_[1] ||
+                         p.z < far_lo_[2] || p.z > far_hi_[2];
+        return far ? outside_ : outside_ + 1;
+    }
+    // Items of a cell from cell_of.
+    [[nodiscard]] const std::uint16_t* begin(std::uint32_t c) const { return items_.data() + start_[c]; }
+    [[nodiscard]] const std::uint16_t* end(std::uint32_t c) const { return items_.data() + start_[c + 1]; }
+    [[nodiscard]] std::size_t cells() const { return outside_; }
+    [[nodiscard]] std::size_t entries() const { return items_.size(); }
+    // Plain data for the lane path (collision_lanes.hpp).
+    [[nodiscard]] const double* lo() const { return lo_; }
+    [[nodiscard]] const double* inv() const { return inv_; }
+    [[nodiscard]] const double* limits() const { return nd_; }
+    [[nodiscard]] const std::uint32_t* counts() const { return n_; }
+    [[nodiscard]] const std::uint32_t* starts() const { return start_.data(); }
+    [[nodiscard]] const std::uint16_t* items() const { return items_.data(); }
+    [[nodiscard]] const double* far_lo() const { return far_lo_; }
+    [[nodiscard]] const double* far_hi() const { return far_hi_; }
+
+private:
+    double lo_[3] = {0, 0, 0}, inv_[3] = {0, 0, 0}, nd_[3] = {0, 0, 0};
+    std::uint32_t n_[3] = {0, 0, 0};
+    double far_lo_[3] = {0, 0, 0}, far_hi_[3] = {0, 0, 0};  // beyond: farther than the radius from every box
+    std::uint32_t outside_ = 0;
+    std::vector<std::uint32_t> start_;  // cells + 3 offsets (then the two outside lists: none, all)
+    std::vector<std::uint16_t> items_;
+};
+
 class AxisMasks {
 public:
     static constexpr std::size_t kMaxItems = 256;

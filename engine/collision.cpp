@@ -40,12 +40,20 @@ constexpr std::size_t kBallObstacles = 24;
 
 constexpr std::uint32_t kNone = 0xffffffffu;
 
+// NearCells (init_near): cell side per body ball radius, and at most this many cells.
+constexpr double kNearCellPerRadius = 0.5;
+constexpr std::size_t kNearMaxCells = std::size_t{1} << 17;
+
 }  // namespace
 
 struct NativeChecker::Impl {
     std::vector<np::Shape> obstacles;  // boxes, then spheres, then capsules (Contact numbering)
     Grid grid;
     AxisMasks masks;
+    // Beyond the masks in space: each body's obstacles from the one cell of its bounding ball's
+    // centre (NearCells); the grid stays for plane scenes and when the cells would be too many.
+    NearCells near_cells;
+    std::vector<double> body_centre_radius;  // per body: that ball's radius about centre()
     bool linear = false;     // few obstacles: linear scan over the SoA boxes below
     bool use_masks = false;  // else up to kMaskObstacles: bit masks, not the grid
     bool ball = false;    // few enough obstacles for the reach-ball test
@@ -160,6 +168,7 @@ struct NativeChecker::Impl {
             grid = Grid(boxes, m.world == WorldKind::Plane);
             grid_scratch = grid.make_scratch();
         }
+        body_centre_radius.resize(m.bodies.size());
         frames.resize(m.chain.links() + 1);
         steps = link_steps(m.chain);
         const Bodies& b = m.bodies;
@@ -199,8 +208,59 @@ struct NativeChecker::Impl {
                 if (v >= 0) v = v * (1 + 1e-9) + 1e-12;
             reach.push_back(std::move(r));
         }
+        if (!linear && !use_masks && !planar) init_near(m, boxes);
         init_first_link(m);
         init_lanes(m);
+    }
+
+    // The centre of body i's bounding ball (its radius: body_centre_radius): a capsule's segment
+    // midpoint, a sphere's or box's centre.
+    [[gnu::always_inline]] Vec3 centre(const np::Shape& s) const {
+        if (s.kind == ShapeKind::Box) return s.pose.pos;
+        return {0.5 * (s.a.x + s.b.x), 0.5 * (s.a.y + s.b.y), 0.5 * (s.a.z + s.b.z)};
+    }
+
+    // The NearCells of a spatial scene past the masks. Its radius bounds every body's ball with
+    // a margin (rounding in the placed shapes and in the exact tests, ~1e-15 here, must not make
+    // an obstacle left out of a cell one the exact test would call touching); its region is
+    // where the centres can be: each level's base positions grown by the level's reach, cut to
+    // the obstacles grown by the radius (farther out a cell would list nothing).
+    void init_near(const Model& m, const std::vector<Aabb>& boxes) {
+        const Bodies& b = m.bodies;
+        double radius = 0;
+        for (std::size_t i = 0; i < b.size(); ++i) {
+            const double r = b.kind[i] == ShapeKind::Box ? norm(b.half[i])
+                           : b.kind[i] == ShapeKind::Capsule ? 0.5 * norm(local_b[i] - local_a[i]) + b.radius[i]
+                                                             : b.radius[i];
+            body_centre_radius[i] = r;
+            radius = std::max(radius, r);
+        }
+        if (boxes.empty() || b.size() == 0) return;
+        Aabb all = boxes[0];
+        for (const Aabb& x : boxes)
+            all = {{std::min(all.lo.x, x.lo.x), std::min(all.lo.y, x.lo.y), std::min(all.lo.z, x.lo.z)},
+                   {std::max(all.hi.x, x.hi.x), std::max(all.hi.y, x.hi.y), std::max(all.hi.z, x.hi.z)}};
+        double scale = 1;
+        for (const double v : {all.lo.x, all.lo.y, all.lo.z, all.hi.x, all.hi.y, all.hi.z}) scale = std::max(scale, std::fabs(v));
+        const double r = radius * (1 + 1e-6) + 1e-6 * scale;
+        const double cell = kNearCellPerRadius * radius;
+        Aabb reach_box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+        for (std::size_t li = 0; li < m.levels.size(); ++li) {
+            const Level& l = m.levels[li];
+            Vec3 lo = m.chain.base_pose.pos, hi = lo;
+            if (l.base == BaseMode::R3 || l.base == BaseMode::SE3) {
+                lo = {l.lower[0], l.lower[1], l.lower[2]}, hi = {l.upper[0], l.upper[1], l.upper[2]};
+            } else if (l.base == BaseMode::R2 || l.base == BaseMode::SE2) {
+                lo = {l.lower[0], l.lower[1], 0}, hi = {l.upper[0], l.upper[1], 0};
+            }
+            const double e = std::max(reach[li][0], 0.0) + cell;
+            reach_box = {{std::min(reach_box.lo.x, lo.x - e), std::min(reach_box.lo.y, lo.y - e), std::min(reach_box.lo.z, lo.z - e)},
+                         {std::max(reach_box.hi.x, hi.x + e), std::max(reach_box.hi.y, hi.y + e), std::max(reach_box.hi.z, hi.z + e)}};
+        }
+        const double g = r + cell;
+        const Aabb region{{std::max(all.lo.x - g, reach_box.lo.x), std::max(all.lo.y - g, reach_box.lo.y), std::max(all.lo.z - g, reach_box.lo.z)},
+                          {std::min(all.hi.x + g, reach_box.hi.x), std::min(all.hi.y + g, reach_box.hi.y), std::min(all.hi.z + g, reach_box.hi.z)}};
+        near_cells = NearCells(boxes, all, region, r, cell, kNearMaxCells);
     }
 
     // Why a cell's verdict is certain: frame 1 of a fixed planar base is B N R(theta) with its
@@ -257,7 +317,7 @@ struct NativeChecker::Impl {
                 const double dx = std::max({olx[k] - ox, ox - ohx[k], 0.0}), dy = std::max({oly[k] - oy, oy - ohy[k], 0.0});
                 if (obstacles[k].kind == ShapeKind::Box && std::hypot(dx, dy) <= reach1 + 1e-6) near.push_back(k);
             }
-            if (near.empty()) continue;
+            if (near_cells.empty()) continue;
             const double h = (hi - lo) / kCells;
             bool any = false;
             for (std::uint32_t c = 0; c < kCells; ++c) {
@@ -303,7 +363,7 @@ struct NativeChecker::Impl {
     }
 
     void init_lanes(const Model& m) {
-        bool ok = m.chain.links() < 64 && (linear || use_masks);  // lanes::Model::obstacle_mode
+        bool ok = m.chain.links() < 64 && (linear || use_masks || !near_cells.empty());  // lanes::Model::obstacle_mode
         for (const LinkStep& st : steps) {
             lanes::Step o{};
             std::copy(st.next.rot.m, st.next.rot.m + 9, o.next_rot);
@@ -356,7 +416,17 @@ struct NativeChecker::Impl {
         lm.pair_a = m.self_pairs.a.data(), lm.pair_b = m.self_pairs.b.data();
         lm.world_planar = planar;
         lm.ball = ball;
-        lm.obstacle_mode = linear ? 0 : 1;
+        lm.obstacle_mode = linear ? 0 : use_masks ? 1 : 2;
+        if (!near_cells.empty()) {
+            lanes::Near& n = lm.near;
+            for (int a = 0; a < 3; ++a) {
+                n.lo[a] = near_cells.lo()[a], n.inv[a] = near_cells.inv()[a], n.limit[a] = near_cells.limits()[a];
+                n.far_lo[a] = near_cells.far_lo()[a], n.far_hi[a] = near_cells.far_hi()[a], n.n[a] = near_cells.counts()[a];
+            }
+            n.outside = static_cast<std::uint32_t>(near_cells.cells());
+            n.start = near_cells.starts();
+            n.items = near_cells.items();
+        }
         lm.context = this;
         lm.obstacle_exact = &lane_obstacle_exact;
         lm.pair_exact = &lane_pair_exact;
@@ -608,6 +678,16 @@ struct NativeChecker::Impl {
                 return true;
             });
             return which;
+        }
+        if (!near_cells.empty()) {
+            // Only obstacles listed in the centre's cell can come within the body's ball, and
+            // the rest fail the exact test anyway: the same verdict as the grid's candidates.
+            const std::uint32_t c = near_cells.cell_of(centre(s));
+            for (const std::uint16_t* k = near_cells.begin(c), *e = near_cells.end(c); k != e; ++k)
+                if (olx[*k] <= q.hi.x && q.lo.x <= ohx[*k] && oly[*k] <= q.hi.y && q.lo.y <= ohy[*k] &&
+                    olz[*k] <= q.hi.z && q.lo.z <= ohz[*k] && overlap(s, *k))
+                    return *k;
+            return kNone;
         }
         (void)grid.any(q, grid_scratch, [&](std::uint32_t k) {
             if (!overlap(s, k)) return false;

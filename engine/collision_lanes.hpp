@@ -54,6 +54,15 @@ struct Shape {
     double a[3], b[3];
 };
 
+// NearCells (broadphase.hpp) in plain form: obstacle_mode 2.
+struct Near {
+    double lo[3], inv[3], limit[3];   // cell of p: (p - lo) * inv, in range when below limit
+    double far_lo[3], far_hi[3];      // outside the cells and beyond these: no obstacle is near
+    std::uint32_t n[3], outside;      // cells per axis; `outside` lists none, `outside` + 1 all
+    const std::uint32_t* start;       // outside + 3 offsets into items
+    const std::uint16_t* items;
+};
+
 struct Model {
     const Step* steps;
     const Body* bodies;
@@ -65,10 +74,12 @@ struct Model {
     bool world_planar;   // NativeChecker::Impl::planar
     bool ball;           // few enough obstacles for the reach-ball test
     // How a body's obstacles are found: 0 every obstacle is tested in the lanes (few of them);
-    // 1 the candidates of the lanes' union box (AxisMasks), tested in the lanes. Scenes beyond
-    // the masks (the grid) take the scalar path: the union box of distant lanes holds too many
-    // candidates, and a grid query per lane cost more than the lanes saved (spatial_snake.qs).
+    // 1 the candidates of the lanes' union box (AxisMasks), tested in the lanes; 2 per lane, the
+    // obstacles listed in the cell of the body's ball centre (`near`). Plane scenes beyond the
+    // masks (the grid) take the scalar path: the union box of distant lanes holds too many
+    // candidates, and a grid query per lane cost more than the lanes saved.
     std::uint8_t obstacle_mode;
+    Near near;
     void* context;  // the NativeChecker::Impl, for the callbacks
     // The scalar exact tests (collision.cpp), the same functions the scalar path calls.
     bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k);

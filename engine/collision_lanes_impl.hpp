@@ -355,13 +355,50 @@ inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std
             yes = bits(touch) & lanes & ~no;
             maybe = lanes & ~no & ~yes;
         } else if (!m.world_planar) {
-            // np::segment_box_within_radii's sphere shortcuts.
+            // np::segment_box_within_radii up to its piecewise minimisation: the sphere
+            // shortcuts, then (thin boxes, such as walls, are decided by neither) the slab test
+            // and the end point test in the box frame.
             const vd c2 = point_segment_sq(o.pos, s);
             const double outer = (limit + o.outer) * kSlack;
             const double inner = (limit + o.inner) / kSlack;
-            const Bits no = bits(gt(c2, splat(outer * outer))) & lanes;
+            Bits no = bits(gt(c2, splat(outer * outer))) & lanes;
             yes = bits(le(c2, splat(inner * inner))) & lanes & ~no;
             maybe = lanes & ~no & ~yes;
+            if (maybe) {
+                // to_local (narrowphase.hpp); for a box whose rotation is the identity its
+                // products with 1 and 0 give w itself (up to the sign of a zero).
+                vd la[3], lb[3];
+                const vd wa[3] = {s[kA] - splat(o.pos[0]), s[kA + 1] - splat(o.pos[1]), s[kA + 2] - splat(o.pos[2])};
+                const vd wb[3] = {s[kB] - splat(o.pos[0]), s[kB + 1] - splat(o.pos[1]), s[kB + 2] - splat(o.pos[2])};
+                for (int a = 0; a < 3; ++a) {
+                    if (o.aligned) {
+                        la[a] = wa[a], lb[a] = wb[a];
+                    } else {
+                        const vd r0 = splat(o.rot[a]), r1 = splat(o.rot[3 + a]), r2 = splat(o.rot[6 + a]);
+                        la[a] = r0 * wa[0] + r1 * wa[1] + r2 * wa[2];
+                        lb[a] = r0 * wb[0] + r1 * wb[1] + r2 * wb[2];
+                    }
+                }
+                vi apart = splat_i(0);
+                for (int a = 0; a < 3; ++a) {
+                    const double g = (o.half[a] + limit) * kSlack;
+                    apart |= gt(vmin(la[a], lb[a]), splat(g)) | lt(vmax(la[a], lb[a]), splat(-g));
+                }
+                no = bits(apart) & maybe;
+                maybe &= ~no;
+                if (maybe) {
+                    const auto out = [](vd v, double hv) {
+                        const vd h = splat(hv), nh = splat(-hv);
+                        const vd e = sel(lt(v, nh), v + h, sel(gt(v, h), v - h, splat(0.0)));
+                        return e * e;
+                    };
+                    const vd l2 = splat(limit * limit);
+                    const vd da = out(la[0], o.half[0]) + out(la[1], o.half[1]) + out(la[2], o.half[2]);
+                    const vd db = out(lb[0], o.half[0]) + out(lb[1], o.half[1]) + out(lb[2], o.half[2]);
+                    yes |= bits(le(da, l2) | le(db, l2)) & maybe;
+                    maybe &= ~yes;
+                }
+            }
         }
     } else if (b.kind == kCapsule && o.kind == kSphere) {
         // np::overlap's capsule-sphere test, whole (the planar snake's disks sent every
@@ -409,12 +446,45 @@ template <bool kPlanar>
     if (yes) lanes &= below(__builtin_ctz(yes));
 }
 
+// NearCells::cell_of.
+[[gnu::always_inline]] inline std::uint32_t near_cell(const Near& n, double x, double y, double z) {
+    const double tx = (x - n.lo[0]) * n.inv[0], ty = (y - n.lo[1]) * n.inv[1], tz = (z - n.lo[2]) * n.inv[2];
+    if (!(tx >= 0 && tx < n.limit[0] && ty >= 0 && ty < n.limit[1] && tz >= 0 && tz < n.limit[2])) [[unlikely]] {
+        const bool far = x < n.far_lo[0] || x > n.far_hi[0] || y < n.far_lo[1] || y > n.far_hi[1] ||
+                         z < n.far_lo[2] || z > n.far_hi[2];
+        return far ? n.outside : n.outside + 1;
+    }
+    return (static_cast<std::uint32_t>(tz) * n.n[1] + static_cast<std::uint32_t>(ty)) * n.n[0] +
+           static_cast<std::uint32_t>(tx);
+}
+
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
 inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
     const Bits start = lanes;
     if (m.obstacle_mode == 0) {
         for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes, boxes);
+    } else if (m.obstacle_mode == 2) {
+        // Lane by lane, lowest first: the first hit is the answer. The centre as
+        // NativeChecker::Impl::centre computes it.
+        const vd half = splat(0.5);
+        const vd cx = b.kind == kBox ? s[kPos] : half * (s[kA] + s[kB]);
+        const vd cy = b.kind == kBox ? s[kPos + 1] : half * (s[kA + 1] + s[kB + 1]);
+        const vd cz = b.kind == kBox ? s[kPos + 2] : half * (s[kA + 2] + s[kB + 2]);
+        for (Bits r = lanes; r; r &= r - 1) {
+            const int l = __builtin_ctz(r);
+            const std::uint32_t c = near_cell(m.near, cx[l], cy[l], cz[l]);
+            const double lx = s[kLo][l], ly = s[kLo + 1][l], lz = s[kLo + 2][l];
+            const double hx = s[kHi][l], hy = s[kHi + 1][l], hz = s[kHi + 2][l];
+            for (std::uint32_t j = m.near.start[c], e = m.near.start[c + 1]; j < e; ++j) {
+                const std::uint32_t k = m.near.items[j];
+                // overlaps(body_box, obstacle box) (broadphase.hpp), then the exact test.
+                if (m.olx[k] <= hx && lx <= m.ohx[k] && m.oly[k] <= hy && ly <= m.ohy[k] && m.olz[k] <= hz &&
+                    lz <= m.ohz[k] && exact_obstacle<kPlanar>(m, b, s, k, 1u << l))
+                    return l;
+            }
+        }
+        return W;
     } else {
         // The candidates of the lanes' union box.
         double lo[3], hi[3];
