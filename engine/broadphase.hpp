@@ -211,6 +211,14 @@ public:
     }
 
     [[nodiscard]] std::size_t size() const { return size_; }
+    // Plain data for the lane path (collision_lanes.hpp), one word of items only.
+    [[nodiscard]] int axes() const { return axes_; }
+    [[nodiscard]] std::uint32_t words() const { return words_; }
+    [[nodiscard]] const double* lo() const { return lo_; }
+    [[nodiscard]] const double* inv() const { return inv_; }
+    [[nodiscard]] const std::uint64_t* starts() const { return starts_.data(); }
+    [[nodiscard]] const std::uint64_t* ends() const { return ends_.data(); }
+    [[nodiscard]] std::uint64_t all() const { return all_.empty() ? 0 : all_[0]; }
 
 private:
     // Monotone in v (the superset argument needs only that); std::max(0.0, NaN) is 0. The

@@ -111,7 +111,6 @@ struct NativeChecker::Impl {
     std::vector<lanes::Step> lane_steps;
     std::vector<lanes::Body> lane_bodies;
     std::vector<lanes::Obstacle> lane_obstacles;
-    std::vector<std::uint32_t> lane_candidates;
     std::vector<double> lane_store;
     double* lane_scratch = nullptr;  // 64-byte aligned into lane_store
     std::vector<std::uint8_t> lane_level_ok;  // per level: the lane path can take it
@@ -402,7 +401,6 @@ struct NativeChecker::Impl {
             o.radius = ob.radius;
             lane_obstacles.push_back(o);
         }
-        lane_candidates.resize(obstacles.size());
         lane_store.resize(lanes::scratch_doubles(b.size()) + 8);
         auto at = reinterpret_cast<std::uintptr_t>(lane_store.data());
         lane_scratch = reinterpret_cast<double*>((at + 63) & ~std::uintptr_t{63});
@@ -417,6 +415,12 @@ struct NativeChecker::Impl {
         lm.world_planar = planar;
         lm.ball = ball;
         lm.obstacle_mode = linear ? 0 : use_masks ? 1 : 2;
+        if (use_masks) {
+            ok = ok && masks.words() == 1;
+            lm.masks.axes = masks.axes();
+            for (int a = 0; a < 3; ++a) lm.masks.lo[a] = masks.lo()[a], lm.masks.inv[a] = masks.inv()[a];
+            lm.masks.starts = masks.starts(), lm.masks.ends = masks.ends(), lm.masks.all = masks.all();
+        }
         if (!near_cells.empty()) {
             lanes::Near& n = lm.near;
             for (int a = 0; a < 3; ++a) {
@@ -430,7 +434,6 @@ struct NativeChecker::Impl {
         lm.context = this;
         lm.obstacle_exact = &lane_obstacle_exact;
         lm.pair_exact = &lane_pair_exact;
-        lm.candidates = &lane_candidates_of;
         for (const Level& l : m.levels) {
             bool level_ok = ok && l.body_begin <= l.body_end;
             for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
@@ -481,17 +484,6 @@ struct NativeChecker::Impl {
     static bool lane_pair_exact(void*, const lanes::Shape& a, const lanes::Shape& b) {
         return np::overlap(to_shape(a), to_shape(b));
     }
-    static std::uint32_t lane_candidates_of(void* context, const double lo[3], const double hi[3], std::uint32_t* out) {
-        Impl& im = *static_cast<Impl*>(context);
-        const Aabb q{{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}};
-        std::uint32_t n = 0;
-        const auto add = [&](std::uint32_t k) {
-            out[n++] = k;
-            return false;
-        };
-        (void)im.masks.any(q, add);
-        return n;
-    }
 
     // Whether a fixed base's frame-0 ball clears every obstacle (cached per base position).
     template <bool kPlanar>
@@ -529,7 +521,6 @@ struct NativeChecker::Impl {
         lq.count = count;
         lq.stride = stride;
         lq.scratch = lane_scratch;
-        lq.candidates = lane_candidates.data();
         return lane_first(lane_model, lq);
     }
 

@@ -63,6 +63,15 @@ struct Near {
     const std::uint16_t* items;
 };
 
+// AxisMasks (broadphase.hpp) of one word in plain form: obstacle_mode 1.
+struct Masks {
+    int axes;  // 2: a plane scene, z left out
+    double lo[3], inv[3];
+    const std::uint64_t *starts, *ends;  // [axis][bin]
+    std::uint64_t all;
+};
+inline constexpr std::uint32_t kMaskBins = 64;  // AxisMasks::kBins
+
 struct Model {
     const Step* steps;
     const Body* bodies;
@@ -79,13 +88,12 @@ struct Model {
     // masks (the grid) take the scalar path: the union box of distant lanes holds too many
     // candidates, and a grid query per lane cost more than the lanes saved.
     std::uint8_t obstacle_mode;
+    Masks masks;
     Near near;
     void* context;  // the NativeChecker::Impl, for the callbacks
     // The scalar exact tests (collision.cpp), the same functions the scalar path calls.
     bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k);
     bool (*pair_exact)(void* context, const Shape& a, const Shape& b);
-    // Obstacles whose box may overlap [lo, hi] (a superset of those that do), into out.
-    std::uint32_t (*candidates)(void* context, const double lo[3], const double hi[3], std::uint32_t* out);
 };
 
 struct Query {
@@ -99,7 +107,6 @@ struct Query {
     const double* configs;
     std::size_t count, stride;
     double* scratch;            // kScratchDoubles(bodies) doubles, 64-byte aligned
-    std::uint32_t* candidates;  // obstacle_count entries
 };
 
 inline constexpr std::size_t kMaxLanes = 8;

@@ -460,7 +460,7 @@ template <bool kPlanar>
 
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
-inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
+inline int hit_obstacle(const Model& m, const Query& /*q*/, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
     const Bits start = lanes;
     if (m.obstacle_mode == 0) {
         for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes, boxes);
@@ -486,18 +486,36 @@ inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_
         }
         return W;
     } else {
-        // The candidates of the lanes' union box.
+        // The candidates of the lanes' union box (any box holding theirs gives a superset; the
+        // lanes' own boxes are tested in test_obstacle), reduced across the register in log2(W)
+        // shuffles rather than lane by lane (a sixth of kuka_iiwa.qs's instructions).
+        vi bit = {};
+        for (int l = 0; l < W; ++l) bit[l] = 1LL << l;
+        const vi on = (vi)((splat_i(static_cast<long long>(lanes)) & bit) != splat_i(0));
         double lo[3], hi[3];
         for (int a = 0; a < 3; ++a) {
-            lo[a] = INFINITY, hi[a] = -INFINITY;
-            for (Bits r = lanes; r; r &= r - 1) {
-                const int l = __builtin_ctz(r);
-                lo[a] = s[kLo + a][l] < lo[a] ? s[kLo + a][l] : lo[a];
-                hi[a] = s[kHi + a][l] > hi[a] ? s[kHi + a][l] : hi[a];
+            vd vlo = sel(on, s[kLo + a], splat(INFINITY)), vhi = sel(on, s[kHi + a], splat(-INFINITY));
+            for (int w = W / 2; w >= 1; w /= 2) {
+                vi swap = {};
+                for (int l = 0; l < W; ++l) swap[l] = l ^ w;
+                vlo = vmin(vlo, __builtin_shuffle(vlo, swap));
+                vhi = vmax(vhi, __builtin_shuffle(vhi, swap));
             }
+            lo[a] = vlo[0], hi[a] = vhi[0];
         }
-        const std::uint32_t n = m.candidates(m.context, lo, hi, q.candidates);
-        for (std::uint32_t j = 0; j < n && lanes; ++j) test_obstacle<kPlanar>(m, b, s, q.candidates[j], lanes, nullptr);
+        // AxisMasks::any_impl for one word, here rather than through a callback.
+        const Masks& mk = m.masks;
+        const auto bin = [&](double v, int a) {  // AxisMasks::bin: std::min(std::max(0.0, t), 63.0)
+            double t = (v - mk.lo[a]) * mk.inv[a];
+            t = 0.0 < t ? t : 0.0;
+            t = double{kMaskBins - 1} < t ? double{kMaskBins - 1} : t;
+            return static_cast<std::uint32_t>(t);
+        };
+        std::uint64_t cand = mk.all;
+        for (int a = 0; a < mk.axes; ++a)
+            cand &= mk.starts[a * kMaskBins + bin(hi[a], a)] & mk.ends[a * kMaskBins + bin(lo[a], a)];
+        for (; cand && lanes; cand &= cand - 1)
+            test_obstacle<kPlanar>(m, b, s, static_cast<std::uint32_t>(__builtin_ctzll(cand)), lanes, nullptr);
     }
     return lanes == start ? W : __builtin_ctz(start & ~lanes);
 }
