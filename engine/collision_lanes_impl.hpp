@@ -320,6 +320,41 @@ inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
     return ex * ex + ey * ey + ez * ez;
 }
 
+// np::point_segment_sq(p, a, b) for points and segments of the lanes.
+[[gnu::always_inline]] inline vd point_segment_sq(const V3& p, const V3& a, const V3& b) {
+    const vd dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z;
+    const vd wx = p.x - a.x, wy = p.y - a.y, wz = p.z - a.z;
+    const vd dd = dx * dx + dy * dy + dz * dz;
+    const vd t0 = (wx * dx + wy * dy + wz * dz) / dd;
+    const vd t1 = sel(lt(t0, splat(0.0)), splat(0.0), sel(gt(t0, splat(1.0)), splat(1.0), t0));
+    const vd t = sel(gt(dd, splat(0.0)), t1, splat(0.0));
+    const vd ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
+    return ex * ex + ey * ey + ez * ez;
+}
+
+// np::segment_segment_sq in the lanes, operation by operation: the interior critical point
+// where its conditions hold, else the least of the four end point distances.
+[[gnu::always_inline]] inline vd segment_segment_sq(const V3& a0, const V3& a1, const V3& b0, const V3& b1) {
+    const V3 d1{a1.x - a0.x, a1.y - a0.y, a1.z - a0.z}, d2{b1.x - b0.x, b1.y - b0.y, b1.z - b0.z};
+    const V3 r{a0.x - b0.x, a0.y - b0.y, a0.z - b0.z};
+    const auto dot = [](const V3& u, const V3& v) { return u.x * v.x + u.y * v.y + u.z * v.z; };
+    const vd a = dot(d1, d1), e = dot(d2, d2);
+    const V3 n{d1.y * d2.z - d1.z * d2.y, d1.z * d2.x - d1.x * d2.z, d1.x * d2.y - d1.y * d2.x};
+    const vd denom = dot(n, n);
+    const vd zero = splat(0.0), one = splat(1.0);
+    const vi well = gt(denom, splat(1e-24) * a * e) & gt(a, zero) & gt(e, zero);
+    const vd b = dot(d1, d2), c = dot(d1, r), f = dot(d2, r);
+    const vd sp = (b * f - c * e) / denom;
+    const vd tp = (a * f - b * c) / denom;
+    const vi inner = well & gt(sp, zero) & lt(sp, one) & gt(tp, zero) & lt(tp, one);
+    const V3 g{(r.x + sp * d1.x) - tp * d2.x, (r.y + sp * d1.y) - tp * d2.y, (r.z + sp * d1.z) - tp * d2.z};
+    vd m = point_segment_sq(a0, b0, b1);
+    m = vmin(m, point_segment_sq(a1, b0, b1));
+    m = vmin(m, point_segment_sq(b0, a0, a1));
+    m = vmin(m, point_segment_sq(b1, a0, a1));
+    return sel(inner, dot(g, g), m);
+}
+
 // The lanes in `lanes` where body b (placed in s) overlaps obstacle k, as the scalar overlap()
 // decides: the cheap shortcuts of its first test in the lanes, the rest per lane in the scalar
 // function itself. Only the lowest hit matters to the caller; lanes above a hit are not tested.
@@ -460,7 +495,7 @@ template <bool kPlanar>
 
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
-inline int hit_obstacle(const Model& m, const Query& /*q*/, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
+[[gnu::always_inline]] inline int hit_obstacle(const Model& m, const Query& /*q*/, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
     const Bits start = lanes;
     if (m.obstacle_mode == 0) {
         for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes, boxes);
@@ -647,7 +682,18 @@ inline int block(const Model& m, const Query& q, std::size_t c0, const vd* boxes
         // overlaps(body_box[a], body_box[b]) (broadphase.hpp).
         const vi over = le(sa[kLo], sb[kHi]) & le(sb[kLo], sa[kHi]) & le(sa[kLo + 1], sb[kHi + 1]) &
                         le(sb[kLo + 1], sa[kHi + 1]) & le(sa[kLo + 2], sb[kHi + 2]) & le(sb[kLo + 2], sa[kHi + 2]);
-        for (Bits r = bits(over) & alive; r; r &= r - 1) {
+        Bits cand = bits(over) & alive;
+        if (cand && m.bodies[ia].kind == kCapsule && m.bodies[ib].kind == kCapsule) {
+            // np::overlap's capsule pair, whole, in the lanes (kuka_iiwa.qs: the pairs' scalar
+            // tests were a seventh of its instructions).
+            const V3 a0{sa[kA], sa[kA + 1], sa[kA + 2]}, a1{sa[kB], sa[kB + 1], sa[kB + 2]};
+            const V3 b0{sb[kA], sb[kA + 1], sb[kA + 2]}, b1{sb[kB], sb[kB + 1], sb[kB + 2]};
+            const double rr = m.bodies[ia].radius + m.bodies[ib].radius;
+            const Bits hit = bits(le(segment_segment_sq(a0, a1, b0, b1), splat(rr * rr))) & cand;
+            if (hit) record(__builtin_ctz(hit));
+            cand = 0;
+        }
+        for (Bits r = cand; r; r &= r - 1) {
             const int l = __builtin_ctz(r);
             if (m.pair_exact(m.context, lane_shape(m.bodies[ia], sa, l), lane_shape(m.bodies[ib], sb, l))) {
                 record(l);
