@@ -308,17 +308,6 @@ inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
     return o;
 }
 
-// np::point_segment_sq(p, a, b) for the segment of a placed body (a = b for a sphere).
-[[gnu::always_inline]] inline vd point_segment_sq(const double* p, const vd_alias* s) {
-    const vd dx = s[kB] - s[kA], dy = s[kB + 1] - s[kA + 1], dz = s[kB + 2] - s[kA + 2];
-    const vd wx = splat(p[0]) - s[kA], wy = splat(p[1]) - s[kA + 1], wz = splat(p[2]) - s[kA + 2];
-    const vd dd = dx * dx + dy * dy + dz * dz;
-    const vd t0 = (wx * dx + wy * dy + wz * dz) / dd;
-    const vd t1 = sel(lt(t0, splat(0.0)), splat(0.0), sel(gt(t0, splat(1.0)), splat(1.0), t0));
-    const vd t = sel(gt(dd, splat(0.0)), t1, splat(0.0));
-    const vd ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
-    return ex * ex + ey * ey + ez * ez;
-}
 
 // np::point_segment_sq(p, a, b) for points and segments of the lanes.
 [[gnu::always_inline]] inline vd point_segment_sq(const V3& p, const V3& a, const V3& b) {
@@ -330,6 +319,12 @@ inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
     const vd t = sel(gt(dd, splat(0.0)), t1, splat(0.0));
     const vd ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
     return ex * ex + ey * ey + ez * ez;
+}
+
+// The same for a constant point and the segment of a placed body (a = b for a sphere).
+[[gnu::always_inline]] inline vd point_segment_sq(const double* p, const vd_alias* s) {
+    return point_segment_sq(V3{splat(p[0]), splat(p[1]), splat(p[2])}, V3{s[kA], s[kA + 1], s[kA + 2]},
+                            V3{s[kB], s[kB + 1], s[kB + 2]});
 }
 
 // np::segment_segment_sq in the lanes, operation by operation: the interior critical point
