@@ -449,6 +449,57 @@ inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std
     return yes;
 }
 
+// exact_obstacle for one lane l of a sphere or capsule body against a box in space, in scalar
+// code: obstacle_mode 2 tests lane by lane, and the vector form spent a register's work on one
+// lane. The same operations as np::segment_box_within_radii up to its piecewise minimisation,
+// which the scalar function itself decides.
+inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, int l) {
+    const Obstacle& o = m.obstacles[k];
+    const double limit = b.radius;
+    const double a[3] = {s[kA][l], s[kA + 1][l], s[kA + 2][l]}, e[3] = {s[kB][l], s[kB + 1][l], s[kB + 2][l]};
+    double c2;
+    {  // np::point_segment_sq(box centre, a, e)
+        const double dx = e[0] - a[0], dy = e[1] - a[1], dz = e[2] - a[2];
+        const double wx = o.pos[0] - a[0], wy = o.pos[1] - a[1], wz = o.pos[2] - a[2];
+        const double dd = dx * dx + dy * dy + dz * dz;
+        double t = 0.0;
+        if (dd > 0) {
+            t = (wx * dx + wy * dy + wz * dz) / dd;
+            t = t < 0 ? 0 : (t > 1 ? 1 : t);
+        }
+        const double ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
+        c2 = ex * ex + ey * ey + ez * ez;
+    }
+    const double outer = (limit + o.outer) * kSlack;
+    if (c2 > outer * outer) return false;
+    const double inner = (limit + o.inner) / kSlack;
+    if (c2 <= inner * inner) return true;
+    double la[3], lb[3];
+    const double wa[3] = {a[0] - o.pos[0], a[1] - o.pos[1], a[2] - o.pos[2]};
+    const double wb[3] = {e[0] - o.pos[0], e[1] - o.pos[1], e[2] - o.pos[2]};
+    for (int i = 0; i < 3; ++i) {
+        if (o.aligned) {
+            la[i] = wa[i], lb[i] = wb[i];
+        } else {
+            la[i] = o.rot[i] * wa[0] + o.rot[3 + i] * wa[1] + o.rot[6 + i] * wa[2];
+            lb[i] = o.rot[i] * wb[0] + o.rot[3 + i] * wb[1] + o.rot[6 + i] * wb[2];
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        const double g = (o.half[i] + limit) * kSlack;
+        if ((lb[i] < la[i] ? lb[i] : la[i]) > g || (la[i] < lb[i] ? lb[i] : la[i]) < -g) return false;  // std::min, std::max
+    }
+    const auto out = [](double v, double hv) {
+        const double d = v < -hv ? v + hv : (v > hv ? v - hv : 0.0);
+        return d * d;
+    };
+    const double l2 = limit * limit;
+    if (out(la[0], o.half[0]) + out(la[1], o.half[1]) + out(la[2], o.half[2]) <= l2 ||
+        out(lb[0], o.half[0]) + out(lb[1], o.half[1]) + out(lb[2], o.half[2]) <= l2)
+        return true;
+    return m.obstacle_exact(m.context, lane_shape(b, s, l), k);
+}
+
 // With obstacle_mode 0 (at most kLinearObstacles) the entry point broadcasts the boxes once per
 // call, not once per body and block: AVX2 compares take no broadcast operand, and the broadcasts
 // were a sixth of the planar snake's instructions.
@@ -501,6 +552,7 @@ template <bool kPlanar>
         const vd cx = b.kind == kBox ? s[kPos] : half * (s[kA] + s[kB]);
         const vd cy = b.kind == kBox ? s[kPos + 1] : half * (s[kA + 1] + s[kB + 1]);
         const vd cz = b.kind == kBox ? s[kPos + 2] : half * (s[kA + 2] + s[kB + 2]);
+        const bool box_one = b.kind != kBox && !m.world_planar;
         for (Bits r = lanes; r; r &= r - 1) {
             const int l = __builtin_ctz(r);
             const std::uint32_t c = near_cell(m.near, cx[l], cy[l], cz[l]);
@@ -509,8 +561,11 @@ template <bool kPlanar>
             for (std::uint32_t j = m.near.start[c], e = m.near.start[c + 1]; j < e; ++j) {
                 const std::uint32_t k = m.near.items[j];
                 // overlaps(body_box, obstacle box) (broadphase.hpp), then the exact test.
-                if (m.olx[k] <= hx && lx <= m.ohx[k] && m.oly[k] <= hy && ly <= m.ohy[k] && m.olz[k] <= hz &&
-                    lz <= m.ohz[k] && exact_obstacle<kPlanar>(m, b, s, k, 1u << l))
+                if (!(m.olx[k] <= hx && lx <= m.ohx[k] && m.oly[k] <= hy && ly <= m.ohy[k] && m.olz[k] <= hz &&
+                      lz <= m.ohz[k]))
+                    continue;
+                if (box_one && m.obstacles[k].kind == kBox ? exact_box_one(m, b, s, k, l)
+                                                           : exact_obstacle<kPlanar>(m, b, s, k, 1u << l) != 0)
                     return l;
             }
         }
