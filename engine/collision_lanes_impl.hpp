@@ -44,8 +44,14 @@ constexpr double kSlack = 1 + 1e-12;  // np::kSlack
 [[gnu::always_inline]] inline vi le(vd a, vd b) { return (vi)(a <= b); }
 [[gnu::always_inline]] inline vi gt(vd a, vd b) { return (vi)(a > b); }
 [[gnu::always_inline]] inline vi ge(vd a, vd b) { return (vi)(a >= b); }
-// m ? a : b per lane (m all ones or all zeros).
-[[gnu::always_inline]] inline vd sel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)); }
+// m ? a : b per lane (m all ones or all zeros; the AVX blend reads the sign bit alone).
+[[gnu::always_inline]] inline vd sel(vi m, vd a, vd b) {
+#if defined(__AVX__) && QS_LANES == 4
+    return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)m);
+#else
+    return (vd)((m & (vi)a) | (~m & (vi)b));
+#endif
+}
 // std::min(a, b) is (b < a) ? b : a; std::max(a, b) is (a < b) ? b : a: NaNs and signed zeros
 // pass as they do there.
 [[gnu::always_inline]] inline vd vmin(vd a, vd b) { return sel(lt(b, a), b, a); }
@@ -574,19 +580,27 @@ template <bool kPlanar>
         // The candidates of the lanes' union box (any box holding theirs gives a superset; the
         // lanes' own boxes are tested in test_obstacle), reduced across the register in log2(W)
         // shuffles rather than lane by lane (a sixth of kuka_iiwa.qs's instructions).
+        // A NaN lane is left out as the lane by lane loop left it out (its box tests fail).
         vi bit = {};
         for (int l = 0; l < W; ++l) bit[l] = 1LL << l;
         const vi on = (vi)((splat_i(static_cast<long long>(lanes)) & bit) != splat_i(0));
         double lo[3], hi[3];
         for (int a = 0; a < 3; ++a) {
-            vd vlo = sel(on, s[kLo + a], splat(INFINITY)), vhi = sel(on, s[kHi + a], splat(-INFINITY));
-            for (int w = W / 2; w >= 1; w /= 2) {
-                vi swap = {};
-                for (int l = 0; l < W; ++l) swap[l] = l ^ w;
-                vlo = vmin(vlo, __builtin_shuffle(vlo, swap));
-                vhi = vmax(vhi, __builtin_shuffle(vhi, swap));
-            }
-            lo[a] = vlo[0], hi[a] = vhi[0];
+            vd vlo = sel(on & (vi)(s[kLo + a] == s[kLo + a]), s[kLo + a], splat(INFINITY));
+            vd vhi = sel(on & (vi)(s[kHi + a] == s[kHi + a]), s[kHi + a], splat(-INFINITY));
+#if QS_LANES == 8
+            vlo = vmin(vlo, __builtin_shuffle(vlo, vi{4, 5, 6, 7, 0, 1, 2, 3}));
+            vhi = vmax(vhi, __builtin_shuffle(vhi, vi{4, 5, 6, 7, 0, 1, 2, 3}));
+#endif
+#if QS_LANES == 8
+            vlo = vmin(vlo, __builtin_shuffle(vlo, vi{2, 3, 0, 1, 6, 7, 4, 5}));
+            vhi = vmax(vhi, __builtin_shuffle(vhi, vi{2, 3, 0, 1, 6, 7, 4, 5}));
+#elif QS_LANES == 4
+            vlo = vmin(vlo, __builtin_shuffle(vlo, vi{2, 3, 0, 1}));
+            vhi = vmax(vhi, __builtin_shuffle(vhi, vi{2, 3, 0, 1}));
+#endif
+            lo[a] = vlo[0] < vlo[1] ? vlo[0] : vlo[1];
+            hi[a] = vhi[0] > vhi[1] ? vhi[0] : vhi[1];
         }
         // AxisMasks::any_impl for one word, here rather than through a callback.
         const Masks& mk = m.masks;
