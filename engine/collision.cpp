@@ -434,6 +434,7 @@ struct NativeChecker::Impl {
         lm.context = this;
         lm.obstacle_exact = &lane_obstacle_exact;
         lm.pair_exact = &lane_pair_exact;
+        lm.segment_box_rest = &lane_segment_box_rest;
         for (const Level& l : m.levels) {
             bool level_ok = ok && l.body_begin <= l.body_end;
             for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
@@ -483,6 +484,9 @@ struct NativeChecker::Impl {
     }
     static bool lane_pair_exact(void*, const lanes::Shape& a, const lanes::Shape& b) {
         return np::overlap(to_shape(a), to_shape(b));
+    }
+    static bool lane_segment_box_rest(const double* la, const double* lb, const double* h, double l2) {
+        return np::local_segment_box_sq<true>({la[0], la[1], la[2]}, {lb[0], lb[1], lb[2]}, {h[0], h[1], h[2]}, l2) <= l2;
     }
 
     // Whether a fixed base's frame-0 ball clears every obstacle (cached per base position).

@@ -503,7 +503,9 @@ inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std:
     if (out(la[0], o.half[0]) + out(la[1], o.half[1]) + out(la[2], o.half[2]) <= l2 ||
         out(lb[0], o.half[0]) + out(lb[1], o.half[1]) + out(lb[2], o.half[2]) <= l2)
         return true;
-    return m.obstacle_exact(m.context, lane_shape(b, s, l), k);
+    // la, lb are to_local's values (an aligned box's only up to the sign of a zero, which
+    // neither the squares nor the comparisons there see).
+    return m.segment_box_rest(la, lb, o.half, l2);
 }
 
 // With obstacle_mode 0 (at most kLinearObstacles) the entry point broadcasts the boxes once per
