@@ -316,7 +316,7 @@ struct NativeChecker::Impl {
                 const double dx = std::max({olx[k] - ox, ox - ohx[k], 0.0}), dy = std::max({oly[k] - oy, oy - ohy[k], 0.0});
                 if (obstacles[k].kind == ShapeKind::Box && std::hypot(dx, dy) <= reach1 + 1e-6) near.push_back(k);
             }
-            if (near_cells.empty()) continue;
+            if (near.empty()) continue;
             const double h = (hi - lo) / kCells;
             bool any = false;
             for (std::uint32_t c = 0; c < kCells; ++c) {
