@@ -8,7 +8,10 @@
 //         few items, where the tree costs a dozen node tests per body.
 //   AxisMasks: for up to 256 items, per axis and bin, bit masks of the items that start at or
 //         before the bin and of those that end at or after it; a query ANDs four masks per axis
-//         (no cells, no stamps). The checker uses it below 256 obstacles.
+//         (no cells, no stamps). The checker uses it up to 64 obstacles.
+//   NearCells: a uniform grid whose cells list the items within a radius of the cell: a body in
+//         a ball of that radius takes the one cell of the ball's centre (no range, no stamps).
+//         The checker uses it in space beyond the masks.
 #include <algorithm>
 #include <cstdint>
 #include <span>

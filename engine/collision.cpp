@@ -31,8 +31,11 @@ namespace {
 
 // A body's obstacle candidates: up to kLinearObstacles a short-circuit scan over the SoA boxes
 // (most fail on x already); up to kMaskObstacles per-axis bit masks (callgrind on kuka_iiwa.qs,
-// 15 obstacles: the scan took a third of the query); beyond, the grid (on spatial_snake.qs, 100
-// obstacles, two-word masks gave looser candidate sets and cost 9% more per query).
+// 15 obstacles: the scan took a third of the query); beyond, in space, NearCells (init_near: on
+// spatial_snake.qs, 100 obstacles, 2005 -> 1670 instructions per configuration on the scalar
+// path against the grid, and it lets the lane path take the scene), in a plane or when the cells
+// would be too many, the grid (two-word masks had given looser candidate sets than the grid and
+// cost 9% more per query).
 constexpr std::size_t kLinearObstacles = lanes::kLinearObstacles;
 constexpr std::size_t kMaskObstacles = 64;
 // At most this many: the reach-ball test (a scan over every obstacle box per test).

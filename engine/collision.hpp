@@ -29,8 +29,8 @@ struct Contact {
 class NativeChecker {
 public:
     // Batches of two or more configurations go through the lane path of default_simd() (scenes
-    // of at most 64 obstacles): the same verdicts as the scalar path, several configurations per
-    // instruction.
+    // of at most 64 obstacles, and spatial scenes whose NearCells fit): the same verdicts as the
+    // scalar path, several configurations per instruction.
     explicit NativeChecker(const Model& model);
     ~NativeChecker();
     NativeChecker(NativeChecker&&) noexcept;

@@ -362,6 +362,57 @@ TEST_CASE("axis masks: a superset of the overlapping boxes, in increasing order,
     (void)masks.any(nan, [](std::uint32_t i) { CHECK(i == 0); return false; });
 }
 
+TEST_CASE("near cells list every box within the radius of a point, in increasing order") {
+    std::mt19937_64 rng(23);
+    std::uniform_real_distribution<double> u(-5, 5), s(0.01, 0.4), big(0.5, 3);
+    std::vector<Aabb> boxes(400);
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+        const Vec3 c{u(rng), u(rng), u(rng)};
+        const double k = i % 50 == 0 ? big(rng) : 1.0;  // a few large boxes
+        const Vec3 e{k * s(rng), k * s(rng), k * s(rng)};
+        boxes[i] = {c - e, c + e};
+    }
+    Aabb all = boxes[0];
+    for (const Aabb& b : boxes)
+        all = {{std::min(all.lo.x, b.lo.x), std::min(all.lo.y, b.lo.y), std::min(all.lo.z, b.lo.z)},
+               {std::max(all.hi.x, b.hi.x), std::max(all.hi.y, b.hi.y), std::max(all.hi.z, b.hi.z)}};
+    const double radius = 0.3;
+    // A region smaller than the grown union on x: points beyond it on x but near boxes must get
+    // every box, points far from all boxes none.
+    const Aabb region{{-4, all.lo.y - 0.5, all.lo.z - 0.5}, {4, all.hi.y + 0.5, all.hi.z + 0.5}};
+    const NearCells near(boxes, all, region, radius, 0.15, std::size_t{1} << 20);
+    REQUIRE(!near.empty());
+    const auto distance = [](const Aabb& b, Vec3 p) {
+        const double dx = std::max({b.lo.x - p.x, p.x - b.hi.x, 0.0}), dy = std::max({b.lo.y - p.y, p.y - b.hi.y, 0.0});
+        const double dz = std::max({b.lo.z - p.z, p.z - b.hi.z, 0.0});
+        return std::sqrt(dx * dx + dy * dy + dz * dz);
+    };
+    std::size_t listed = 0, within = 0, within_cells = 0, outside_all = 0;
+    for (int k = 0; k < 20000; ++k) {
+        // Inside, at cell faces (a coordinate on the lattice) and beyond the region.
+        Vec3 p{1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng)};
+        if (k % 4 == 1) p.x = region.lo.x + 0.15 * static_cast<double>(static_cast<int>(u(rng) + 5) * 5 / 5);
+        const std::uint32_t c = near.cell_of(p);
+        std::vector<std::uint32_t> got(near.begin(c), near.end(c));
+        CHECK(std::is_sorted(got.begin(), got.end()));
+        const bool in_cells = c < near.cells();
+        for (std::uint32_t i = 0; i < boxes.size(); ++i)
+            if (distance(boxes[i], p) <= radius) {
+                ++within;
+                within_cells += in_cells;
+                CHECK(std::binary_search(got.begin(), got.end(), i));
+            }
+        if (in_cells) listed += got.size();
+        outside_all += !in_cells && got.size() == boxes.size();
+    }
+    CHECK(within > 1000);
+    CHECK(outside_all > 100);
+    // A useful superset: a cell lists boxes within the radius of any of its points.
+    CHECK(listed < 10 * within_cells);
+    const Vec3 far{all.hi.x + radius + 0.01, 0, 0};
+    CHECK(near.begin(near.cell_of(far)) == near.end(near.cell_of(far)));
+}
+
 TEST_CASE("grid query equals brute force over 5000 random obstacles, planar and spatial") {
     for (const bool planar : {false, true}) {
         std::mt19937_64 rng(planar ? 17 : 19);

@@ -2,7 +2,8 @@
 // the dispatch forced to each instruction set this CPU has, every batch must name the same first
 // colliding configuration as the scalar path, over 10^5 uniform configurations of the full robot
 // of every robots/*.qs file, the lower levels, the toy scenes (boxes, spheres, capsules, box
-// bodies; their grid broad phase keeps the scalar path) and edge-like batches of nearby
+// bodies; the plane ones' grid broad phase keeps the scalar path, the spatial ones take the lanes
+// with NearCells) and edge-like batches of nearby
 // configurations. The lanes compute the scalar path's bits: no tolerance, any difference fails.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
