@@ -591,15 +591,15 @@ template <bool kPlanar>
             vd vlo = sel(on & (vi)(s[kLo + a] == s[kLo + a]), s[kLo + a], splat(INFINITY));
             vd vhi = sel(on & (vi)(s[kHi + a] == s[kHi + a]), s[kHi + a], splat(-INFINITY));
 #if QS_LANES == 8
-            vlo = vmin(vlo, __builtin_shuffle(vlo, vi{4, 5, 6, 7, 0, 1, 2, 3}));
-            vhi = vmax(vhi, __builtin_shuffle(vhi, vi{4, 5, 6, 7, 0, 1, 2, 3}));
+            vlo = vmin(vlo, __builtin_shufflevector(vlo, vlo, 4, 5, 6, 7, 0, 1, 2, 3));
+            vhi = vmax(vhi, __builtin_shufflevector(vhi, vhi, 4, 5, 6, 7, 0, 1, 2, 3));
 #endif
 #if QS_LANES == 8
-            vlo = vmin(vlo, __builtin_shuffle(vlo, vi{2, 3, 0, 1, 6, 7, 4, 5}));
-            vhi = vmax(vhi, __builtin_shuffle(vhi, vi{2, 3, 0, 1, 6, 7, 4, 5}));
+            vlo = vmin(vlo, __builtin_shufflevector(vlo, vlo, 2, 3, 0, 1, 6, 7, 4, 5));
+            vhi = vmax(vhi, __builtin_shufflevector(vhi, vhi, 2, 3, 0, 1, 6, 7, 4, 5));
 #elif QS_LANES == 4
-            vlo = vmin(vlo, __builtin_shuffle(vlo, vi{2, 3, 0, 1}));
-            vhi = vmax(vhi, __builtin_shuffle(vhi, vi{2, 3, 0, 1}));
+            vlo = vmin(vlo, __builtin_shufflevector(vlo, vlo, 2, 3, 0, 1));
+            vhi = vmax(vhi, __builtin_shufflevector(vhi, vhi, 2, 3, 0, 1));
 #endif
             lo[a] = vlo[0] < vlo[1] ? vlo[0] : vlo[1];
             hi[a] = vhi[0] > vhi[1] ? vhi[0] : vhi[1];
