@@ -54,6 +54,24 @@ struct Shape {
     double a[3], b[3];
 };
 
+// NearCells (broadphase.hpp) in plain form: obstacle_mode 2.
+struct Near {
+    double lo[3], inv[3], limit[3];   // cell of p: (p - lo) * inv, in range when below limit
+    double far_lo[3], far_hi[3];      // outside the cells and beyond these: no obstacle is near
+    std::uint32_t n[3], outside;      // cells per axis; `outside` lists none, `outside` + 1 all
+    const std::uint32_t* start;       // outside + 3 offsets into items
+    const std::uint16_t* items;
+};
+
+// AxisMasks (broadphase.hpp) of one word in plain form: obstacle_mode 1.
+struct Masks {
+    int axes;  // 2: a plane scene, z left out
+    double lo[3], inv[3];
+    const std::uint64_t *starts, *ends;  // [axis][bin]
+    std::uint64_t all;
+};
+inline constexpr std::uint32_t kMaskBins = 64;  // AxisMasks::kBins
+
 struct Model {
     const Step* steps;
     const Body* bodies;
@@ -65,16 +83,19 @@ struct Model {
     bool world_planar;   // NativeChecker::Impl::planar
     bool ball;           // few enough obstacles for the reach-ball test
     // How a body's obstacles are found: 0 every obstacle is tested in the lanes (few of them);
-    // 1 the candidates of the lanes' union box (AxisMasks), tested in the lanes. Scenes beyond
-    // the masks (the grid) take the scalar path: the union box of distant lanes holds too many
-    // candidates, and a grid query per lane cost more than the lanes saved (spatial_snake.qs).
+    // 1 the candidates of the lanes' union box (AxisMasks), tested in the lanes; 2 per lane, the
+    // obstacles listed in the cell of the body's ball centre (`near`). Plane scenes beyond the
+    // masks (the grid) take the scalar path: the union box of distant lanes holds too many
+    // candidates, and a grid query per lane cost more than the lanes saved.
     std::uint8_t obstacle_mode;
+    Masks masks;
+    Near near;
     void* context;  // the NativeChecker::Impl, for the callbacks
     // The scalar exact tests (collision.cpp), the same functions the scalar path calls.
     bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k);
     bool (*pair_exact)(void* context, const Shape& a, const Shape& b);
-    // Obstacles whose box may overlap [lo, hi] (a superset of those that do), into out.
-    std::uint32_t (*candidates)(void* context, const double lo[3], const double hi[3], std::uint32_t* out);
+    // np::local_segment_box_sq<true>(la, lb, h, l2) <= l2: the last step of segment_box_within_radii.
+    bool (*segment_box_rest)(const double la[3], const double lb[3], const double h[3], double l2);
 };
 
 struct Query {
@@ -88,7 +109,6 @@ struct Query {
     const double* configs;
     std::size_t count, stride;
     double* scratch;            // kScratchDoubles(bodies) doubles, 64-byte aligned
-    std::uint32_t* candidates;  // obstacle_count entries
 };
 
 inline constexpr std::size_t kMaxLanes = 8;

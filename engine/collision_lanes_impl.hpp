@@ -44,8 +44,14 @@ constexpr double kSlack = 1 + 1e-12;  // np::kSlack
 [[gnu::always_inline]] inline vi le(vd a, vd b) { return (vi)(a <= b); }
 [[gnu::always_inline]] inline vi gt(vd a, vd b) { return (vi)(a > b); }
 [[gnu::always_inline]] inline vi ge(vd a, vd b) { return (vi)(a >= b); }
-// m ? a : b per lane (m all ones or all zeros).
-[[gnu::always_inline]] inline vd sel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)); }
+// m ? a : b per lane (m all ones or all zeros; the AVX blend reads the sign bit alone).
+[[gnu::always_inline]] inline vd sel(vi m, vd a, vd b) {
+#if defined(__AVX__) && QS_LANES == 4
+    return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)m);
+#else
+    return (vd)((m & (vi)a) | (~m & (vi)b));
+#endif
+}
 // std::min(a, b) is (b < a) ? b : a; std::max(a, b) is (a < b) ? b : a: NaNs and signed zeros
 // pass as they do there.
 [[gnu::always_inline]] inline vd vmin(vd a, vd b) { return sel(lt(b, a), b, a); }
@@ -308,16 +314,46 @@ inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
     return o;
 }
 
-// np::point_segment_sq(p, a, b) for the segment of a placed body (a = b for a sphere).
-[[gnu::always_inline]] inline vd point_segment_sq(const double* p, const vd_alias* s) {
-    const vd dx = s[kB] - s[kA], dy = s[kB + 1] - s[kA + 1], dz = s[kB + 2] - s[kA + 2];
-    const vd wx = splat(p[0]) - s[kA], wy = splat(p[1]) - s[kA + 1], wz = splat(p[2]) - s[kA + 2];
+
+// np::point_segment_sq(p, a, b) for points and segments of the lanes.
+[[gnu::always_inline]] inline vd point_segment_sq(const V3& p, const V3& a, const V3& b) {
+    const vd dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z;
+    const vd wx = p.x - a.x, wy = p.y - a.y, wz = p.z - a.z;
     const vd dd = dx * dx + dy * dy + dz * dz;
     const vd t0 = (wx * dx + wy * dy + wz * dz) / dd;
     const vd t1 = sel(lt(t0, splat(0.0)), splat(0.0), sel(gt(t0, splat(1.0)), splat(1.0), t0));
     const vd t = sel(gt(dd, splat(0.0)), t1, splat(0.0));
     const vd ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
     return ex * ex + ey * ey + ez * ez;
+}
+
+// The same for a constant point and the segment of a placed body (a = b for a sphere).
+[[gnu::always_inline]] inline vd point_segment_sq(const double* p, const vd_alias* s) {
+    return point_segment_sq(V3{splat(p[0]), splat(p[1]), splat(p[2])}, V3{s[kA], s[kA + 1], s[kA + 2]},
+                            V3{s[kB], s[kB + 1], s[kB + 2]});
+}
+
+// np::segment_segment_sq in the lanes, operation by operation: the interior critical point
+// where its conditions hold, else the least of the four end point distances.
+[[gnu::always_inline]] inline vd segment_segment_sq(const V3& a0, const V3& a1, const V3& b0, const V3& b1) {
+    const V3 d1{a1.x - a0.x, a1.y - a0.y, a1.z - a0.z}, d2{b1.x - b0.x, b1.y - b0.y, b1.z - b0.z};
+    const V3 r{a0.x - b0.x, a0.y - b0.y, a0.z - b0.z};
+    const auto dot = [](const V3& u, const V3& v) { return u.x * v.x + u.y * v.y + u.z * v.z; };
+    const vd a = dot(d1, d1), e = dot(d2, d2);
+    const V3 n{d1.y * d2.z - d1.z * d2.y, d1.z * d2.x - d1.x * d2.z, d1.x * d2.y - d1.y * d2.x};
+    const vd denom = dot(n, n);
+    const vd zero = splat(0.0), one = splat(1.0);
+    const vi well = gt(denom, splat(1e-24) * a * e) & gt(a, zero) & gt(e, zero);
+    const vd b = dot(d1, d2), c = dot(d1, r), f = dot(d2, r);
+    const vd sp = (b * f - c * e) / denom;
+    const vd tp = (a * f - b * c) / denom;
+    const vi inner = well & gt(sp, zero) & lt(sp, one) & gt(tp, zero) & lt(tp, one);
+    const V3 g{(r.x + sp * d1.x) - tp * d2.x, (r.y + sp * d1.y) - tp * d2.y, (r.z + sp * d1.z) - tp * d2.z};
+    vd m = point_segment_sq(a0, b0, b1);
+    m = vmin(m, point_segment_sq(a1, b0, b1));
+    m = vmin(m, point_segment_sq(b0, a0, a1));
+    m = vmin(m, point_segment_sq(b1, a0, a1));
+    return sel(inner, dot(g, g), m);
 }
 
 // The lanes in `lanes` where body b (placed in s) overlaps obstacle k, as the scalar overlap()
@@ -355,13 +391,50 @@ inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std
             yes = bits(touch) & lanes & ~no;
             maybe = lanes & ~no & ~yes;
         } else if (!m.world_planar) {
-            // np::segment_box_within_radii's sphere shortcuts.
+            // np::segment_box_within_radii up to its piecewise minimisation: the sphere
+            // shortcuts, then (thin boxes, such as walls, are decided by neither) the slab test
+            // and the end point test in the box frame.
             const vd c2 = point_segment_sq(o.pos, s);
             const double outer = (limit + o.outer) * kSlack;
             const double inner = (limit + o.inner) / kSlack;
-            const Bits no = bits(gt(c2, splat(outer * outer))) & lanes;
+            Bits no = bits(gt(c2, splat(outer * outer))) & lanes;
             yes = bits(le(c2, splat(inner * inner))) & lanes & ~no;
             maybe = lanes & ~no & ~yes;
+            if (maybe) {
+                // to_local (narrowphase.hpp); for a box whose rotation is the identity its
+                // products with 1 and 0 give w itself (up to the sign of a zero).
+                vd la[3], lb[3];
+                const vd wa[3] = {s[kA] - splat(o.pos[0]), s[kA + 1] - splat(o.pos[1]), s[kA + 2] - splat(o.pos[2])};
+                const vd wb[3] = {s[kB] - splat(o.pos[0]), s[kB + 1] - splat(o.pos[1]), s[kB + 2] - splat(o.pos[2])};
+                for (int a = 0; a < 3; ++a) {
+                    if (o.aligned) {
+                        la[a] = wa[a], lb[a] = wb[a];
+                    } else {
+                        const vd r0 = splat(o.rot[a]), r1 = splat(o.rot[3 + a]), r2 = splat(o.rot[6 + a]);
+                        la[a] = r0 * wa[0] + r1 * wa[1] + r2 * wa[2];
+                        lb[a] = r0 * wb[0] + r1 * wb[1] + r2 * wb[2];
+                    }
+                }
+                vi apart = splat_i(0);
+                for (int a = 0; a < 3; ++a) {
+                    const double g = (o.half[a] + limit) * kSlack;
+                    apart |= gt(vmin(la[a], lb[a]), splat(g)) | lt(vmax(la[a], lb[a]), splat(-g));
+                }
+                no = bits(apart) & maybe;
+                maybe &= ~no;
+                if (maybe) {
+                    const auto out = [](vd v, double hv) {
+                        const vd h = splat(hv), nh = splat(-hv);
+                        const vd e = sel(lt(v, nh), v + h, sel(gt(v, h), v - h, splat(0.0)));
+                        return e * e;
+                    };
+                    const vd l2 = splat(limit * limit);
+                    const vd da = out(la[0], o.half[0]) + out(la[1], o.half[1]) + out(la[2], o.half[2]);
+                    const vd db = out(lb[0], o.half[0]) + out(lb[1], o.half[1]) + out(lb[2], o.half[2]);
+                    yes |= bits(le(da, l2) | le(db, l2)) & maybe;
+                    maybe &= ~yes;
+                }
+            }
         }
     } else if (b.kind == kCapsule && o.kind == kSphere) {
         // np::overlap's capsule-sphere test, whole (the planar snake's disks sent every
@@ -380,6 +453,59 @@ inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std
         }
     }
     return yes;
+}
+
+// exact_obstacle for one lane l of a sphere or capsule body against a box in space, in scalar
+// code: obstacle_mode 2 tests lane by lane, and the vector form spent a register's work on one
+// lane. The same operations as np::segment_box_within_radii up to its piecewise minimisation,
+// which the scalar function itself decides.
+inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, int l) {
+    const Obstacle& o = m.obstacles[k];
+    const double limit = b.radius;
+    const double a[3] = {s[kA][l], s[kA + 1][l], s[kA + 2][l]}, e[3] = {s[kB][l], s[kB + 1][l], s[kB + 2][l]};
+    double c2;
+    {  // np::point_segment_sq(box centre, a, e)
+        const double dx = e[0] - a[0], dy = e[1] - a[1], dz = e[2] - a[2];
+        const double wx = o.pos[0] - a[0], wy = o.pos[1] - a[1], wz = o.pos[2] - a[2];
+        const double dd = dx * dx + dy * dy + dz * dz;
+        double t = 0.0;
+        if (dd > 0) {
+            t = (wx * dx + wy * dy + wz * dz) / dd;
+            t = t < 0 ? 0 : (t > 1 ? 1 : t);
+        }
+        const double ex = wx - t * dx, ey = wy - t * dy, ez = wz - t * dz;
+        c2 = ex * ex + ey * ey + ez * ez;
+    }
+    const double outer = (limit + o.outer) * kSlack;
+    if (c2 > outer * outer) return false;
+    const double inner = (limit + o.inner) / kSlack;
+    if (c2 <= inner * inner) return true;
+    double la[3], lb[3];
+    const double wa[3] = {a[0] - o.pos[0], a[1] - o.pos[1], a[2] - o.pos[2]};
+    const double wb[3] = {e[0] - o.pos[0], e[1] - o.pos[1], e[2] - o.pos[2]};
+    for (int i = 0; i < 3; ++i) {
+        if (o.aligned) {
+            la[i] = wa[i], lb[i] = wb[i];
+        } else {
+            la[i] = o.rot[i] * wa[0] + o.rot[3 + i] * wa[1] + o.rot[6 + i] * wa[2];
+            lb[i] = o.rot[i] * wb[0] + o.rot[3 + i] * wb[1] + o.rot[6 + i] * wb[2];
+        }
+    }
+    for (int i = 0; i < 3; ++i) {
+        const double g = (o.half[i] + limit) * kSlack;
+        if ((lb[i] < la[i] ? lb[i] : la[i]) > g || (la[i] < lb[i] ? lb[i] : la[i]) < -g) return false;  // std::min, std::max
+    }
+    const auto out = [](double v, double hv) {
+        const double d = v < -hv ? v + hv : (v > hv ? v - hv : 0.0);
+        return d * d;
+    };
+    const double l2 = limit * limit;
+    if (out(la[0], o.half[0]) + out(la[1], o.half[1]) + out(la[2], o.half[2]) <= l2 ||
+        out(lb[0], o.half[0]) + out(lb[1], o.half[1]) + out(lb[2], o.half[2]) <= l2)
+        return true;
+    // la, lb are to_local's values (an aligned box's only up to the sign of a zero, which
+    // neither the squares nor the comparisons there see).
+    return m.segment_box_rest(la, lb, o.half, l2);
 }
 
 // With obstacle_mode 0 (at most kLinearObstacles) the entry point broadcasts the boxes once per
@@ -409,25 +535,88 @@ template <bool kPlanar>
     if (yes) lanes &= below(__builtin_ctz(yes));
 }
 
+// NearCells::cell_of.
+[[gnu::always_inline]] inline std::uint32_t near_cell(const Near& n, double x, double y, double z) {
+    const double tx = (x - n.lo[0]) * n.inv[0], ty = (y - n.lo[1]) * n.inv[1], tz = (z - n.lo[2]) * n.inv[2];
+    if (!(tx >= 0 && tx < n.limit[0] && ty >= 0 && ty < n.limit[1] && tz >= 0 && tz < n.limit[2])) [[unlikely]] {
+        const bool far = x < n.far_lo[0] || x > n.far_hi[0] || y < n.far_lo[1] || y > n.far_hi[1] ||
+                         z < n.far_lo[2] || z > n.far_hi[2];
+        return far ? n.outside : n.outside + 1;
+    }
+    return (static_cast<std::uint32_t>(tz) * n.n[1] + static_cast<std::uint32_t>(ty)) * n.n[0] +
+           static_cast<std::uint32_t>(tx);
+}
+
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
-inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
+[[gnu::always_inline]] inline int hit_obstacle(const Model& m, const Query& /*q*/, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
     const Bits start = lanes;
     if (m.obstacle_mode == 0) {
         for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes, boxes);
-    } else {
-        // The candidates of the lanes' union box.
-        double lo[3], hi[3];
-        for (int a = 0; a < 3; ++a) {
-            lo[a] = INFINITY, hi[a] = -INFINITY;
-            for (Bits r = lanes; r; r &= r - 1) {
-                const int l = __builtin_ctz(r);
-                lo[a] = s[kLo + a][l] < lo[a] ? s[kLo + a][l] : lo[a];
-                hi[a] = s[kHi + a][l] > hi[a] ? s[kHi + a][l] : hi[a];
+    } else if (m.obstacle_mode == 2) {
+        // Lane by lane, lowest first: the first hit is the answer. The centre as
+        // NativeChecker::Impl::centre computes it.
+        const vd half = splat(0.5);
+        const vd cx = b.kind == kBox ? s[kPos] : half * (s[kA] + s[kB]);
+        const vd cy = b.kind == kBox ? s[kPos + 1] : half * (s[kA + 1] + s[kB + 1]);
+        const vd cz = b.kind == kBox ? s[kPos + 2] : half * (s[kA + 2] + s[kB + 2]);
+        const bool box_one = b.kind != kBox && !m.world_planar;
+        for (Bits r = lanes; r; r &= r - 1) {
+            const int l = __builtin_ctz(r);
+            const std::uint32_t c = near_cell(m.near, cx[l], cy[l], cz[l]);
+            const double lx = s[kLo][l], ly = s[kLo + 1][l], lz = s[kLo + 2][l];
+            const double hx = s[kHi][l], hy = s[kHi + 1][l], hz = s[kHi + 2][l];
+            for (std::uint32_t j = m.near.start[c], e = m.near.start[c + 1]; j < e; ++j) {
+                const std::uint32_t k = m.near.items[j];
+                // overlaps(body_box, obstacle box) (broadphase.hpp), then the exact test.
+                if (!(m.olx[k] <= hx && lx <= m.ohx[k] && m.oly[k] <= hy && ly <= m.ohy[k] && m.olz[k] <= hz &&
+                      lz <= m.ohz[k]))
+                    continue;
+                if (box_one && m.obstacles[k].kind == kBox ? exact_box_one(m, b, s, k, l)
+                                                           : exact_obstacle<kPlanar>(m, b, s, k, 1u << l) != 0)
+                    return l;
             }
         }
-        const std::uint32_t n = m.candidates(m.context, lo, hi, q.candidates);
-        for (std::uint32_t j = 0; j < n && lanes; ++j) test_obstacle<kPlanar>(m, b, s, q.candidates[j], lanes, nullptr);
+        return W;
+    } else {
+        // The candidates of the lanes' union box (any box holding theirs gives a superset; the
+        // lanes' own boxes are tested in test_obstacle), reduced across the register in log2(W)
+        // shuffles rather than lane by lane (a sixth of kuka_iiwa.qs's instructions).
+        // A NaN lane is left out as the lane by lane loop left it out (its box tests fail).
+        vi bit = {};
+        for (int l = 0; l < W; ++l) bit[l] = 1LL << l;
+        const vi on = (vi)((splat_i(static_cast<long long>(lanes)) & bit) != splat_i(0));
+        double lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            vd vlo = sel(on & (vi)(s[kLo + a] == s[kLo + a]), s[kLo + a], splat(INFINITY));
+            vd vhi = sel(on & (vi)(s[kHi + a] == s[kHi + a]), s[kHi + a], splat(-INFINITY));
+#if QS_LANES == 8
+            vlo = vmin(vlo, __builtin_shufflevector(vlo, vlo, 4, 5, 6, 7, 0, 1, 2, 3));
+            vhi = vmax(vhi, __builtin_shufflevector(vhi, vhi, 4, 5, 6, 7, 0, 1, 2, 3));
+#endif
+#if QS_LANES == 8
+            vlo = vmin(vlo, __builtin_shufflevector(vlo, vlo, 2, 3, 0, 1, 6, 7, 4, 5));
+            vhi = vmax(vhi, __builtin_shufflevector(vhi, vhi, 2, 3, 0, 1, 6, 7, 4, 5));
+#elif QS_LANES == 4
+            vlo = vmin(vlo, __builtin_shufflevector(vlo, vlo, 2, 3, 0, 1));
+            vhi = vmax(vhi, __builtin_shufflevector(vhi, vhi, 2, 3, 0, 1));
+#endif
+            lo[a] = vlo[0] < vlo[1] ? vlo[0] : vlo[1];
+            hi[a] = vhi[0] > vhi[1] ? vhi[0] : vhi[1];
+        }
+        // AxisMasks::any_impl for one word, here rather than through a callback.
+        const Masks& mk = m.masks;
+        const auto bin = [&](double v, int a) {  // AxisMasks::bin: std::min(std::max(0.0, t), 63.0)
+            double t = (v - mk.lo[a]) * mk.inv[a];
+            t = 0.0 < t ? t : 0.0;
+            t = double{kMaskBins - 1} < t ? double{kMaskBins - 1} : t;
+            return static_cast<std::uint32_t>(t);
+        };
+        std::uint64_t cand = mk.all;
+        for (int a = 0; a < mk.axes; ++a)
+            cand &= mk.starts[a * kMaskBins + bin(hi[a], a)] & mk.ends[a * kMaskBins + bin(lo[a], a)];
+        for (; cand && lanes; cand &= cand - 1)
+            test_obstacle<kPlanar>(m, b, s, static_cast<std::uint32_t>(__builtin_ctzll(cand)), lanes, nullptr);
     }
     return lanes == start ? W : __builtin_ctz(start & ~lanes);
 }
@@ -559,7 +748,18 @@ inline int block(const Model& m, const Query& q, std::size_t c0, const vd* boxes
         // overlaps(body_box[a], body_box[b]) (broadphase.hpp).
         const vi over = le(sa[kLo], sb[kHi]) & le(sb[kLo], sa[kHi]) & le(sa[kLo + 1], sb[kHi + 1]) &
                         le(sb[kLo + 1], sa[kHi + 1]) & le(sa[kLo + 2], sb[kHi + 2]) & le(sb[kLo + 2], sa[kHi + 2]);
-        for (Bits r = bits(over) & alive; r; r &= r - 1) {
+        Bits cand = bits(over) & alive;
+        if (cand && m.bodies[ia].kind == kCapsule && m.bodies[ib].kind == kCapsule) {
+            // np::overlap's capsule pair, whole, in the lanes (kuka_iiwa.qs: the pairs' scalar
+            // tests were a seventh of its instructions).
+            const V3 a0{sa[kA], sa[kA + 1], sa[kA + 2]}, a1{sa[kB], sa[kB + 1], sa[kB + 2]};
+            const V3 b0{sb[kA], sb[kA + 1], sb[kA + 2]}, b1{sb[kB], sb[kB + 1], sb[kB + 2]};
+            const double rr = m.bodies[ia].radius + m.bodies[ib].radius;
+            const Bits hit = bits(le(segment_segment_sq(a0, a1, b0, b1), splat(rr * rr))) & cand;
+            if (hit) record(__builtin_ctz(hit));
+            cand = 0;
+        }
+        for (Bits r = cand; r; r &= r - 1) {
             const int l = __builtin_ctz(r);
             if (m.pair_exact(m.context, lane_shape(m.bodies[ia], sa, l), lane_shape(m.bodies[ib], sb, l))) {
                 record(l);
