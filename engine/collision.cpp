@@ -106,8 +106,11 @@ struct NativeChecker::Impl {
     std::vector<std::uint32_t> lane_candidates;
     std::vector<double> lane_store;
     double* lane_scratch = nullptr;  // 64-byte aligned into lane_store
+    std::vector<double> lane_box_store;  // lanes::Model::boxes, 64-byte aligned inside
     std::vector<std::uint8_t> lane_level_ok;  // per level: the lane path can take it
-    std::vector<std::uint32_t> lane_joints;   // per level: lanes::Query::joints
+    // Per level, a lanes::Query with everything but the batch filled in: the per-call set-up
+    // was a sixth of narrow_passage's instructions (its calls average six configurations).
+    std::vector<lanes::Query> lane_query;
     // Per level, how often a batch's first configuration collides (fixed point, 4096 = always,
     // a moving average over ~16 batches). When it mostly does (the planar arms: 99.9% of
     // uniform samples collide, nearly all at the first configuration), that configuration goes
@@ -344,8 +347,19 @@ struct NativeChecker::Impl {
         }
         lane_candidates.resize(obstacles.size());
         lane_store.resize(lanes::scratch_doubles(b.size()) + 8);
-        auto at = reinterpret_cast<std::uintptr_t>(lane_store.data());
-        lane_scratch = reinterpret_cast<double*>((at + 63) & ~std::uintptr_t{63});
+        const auto aligned64 = [](std::vector<double>& v) {
+            const auto at = reinterpret_cast<std::uintptr_t>(v.data());
+            return reinterpret_cast<double*>((at + 63) & ~std::uintptr_t{63});
+        };
+        lane_scratch = aligned64(lane_store);
+        // The obstacle boxes broadcast once, here: each field of each box kMaxLanes times.
+        lane_box_store.resize(obstacles.size() * lanes::kBoxFields * lanes::kMaxLanes + 8);
+        double* boxes = aligned64(lane_box_store);
+        for (std::size_t k = 0; k < obstacles.size(); ++k) {
+            const double field[lanes::kBoxFields] = {olx[k], ohx[k], oly[k], ohy[k], olz[k], ohz[k]};
+            for (std::size_t f = 0; f < lanes::kBoxFields; ++f)
+                std::fill_n(boxes + (k * lanes::kBoxFields + f) * lanes::kMaxLanes, lanes::kMaxLanes, field[f]);
+        }
         lanes::Model& lm = lane_model;
         lm.steps = lane_steps.data();
         lm.bodies = lane_bodies.data();
@@ -353,6 +367,7 @@ struct NativeChecker::Impl {
         lm.obstacle_count = static_cast<std::uint32_t>(obstacles.size());
         lm.olx = olx.data(), lm.oly = oly.data(), lm.olz = olz.data();
         lm.ohx = ohx.data(), lm.ohy = ohy.data(), lm.ohz = ohz.data();
+        lm.boxes = boxes;
         lm.pair_a = m.self_pairs.a.data(), lm.pair_b = m.self_pairs.b.data();
         lm.world_planar = planar;
         lm.ball = ball;
@@ -368,11 +383,17 @@ struct NativeChecker::Impl {
                            m.self_pairs.b[k] >= l.body_begin && m.self_pairs.b[k] < l.body_end;
             for (std::uint32_t i = l.body_begin; i < l.body_end; ++i) level_ok = level_ok && b.frame[i] <= l.links;
             lane_level_ok.push_back(level_ok);
-            std::uint32_t joints = 0;  // the coordinates of the links the level's bodies ride on
-            const std::size_t last_frame = l.body_begin < l.body_end ? b.frame[l.body_end - 1] : 0;
-            for (std::size_t j = 0; j < last_frame; ++j)
-                if (steps[j].coordinate >= 0) joints = std::max(joints, static_cast<std::uint32_t>(steps[j].coordinate) + 1);
-            lane_joints.push_back(joints);
+            lanes::Query lq{};
+            lq.base = static_cast<std::uint8_t>(l.base);
+            lq.body_begin = l.body_begin, lq.body_end = l.body_end;
+            lq.pair_begin = l.pair_begin, lq.pair_end = l.pair_end;
+            lq.joint_offset = static_cast<std::uint32_t>(joint_offset(l.base));
+            lq.reach = reach[lane_query.size()].data();
+            lq.fixed_clear = -1;
+            lq.stride = l.stride;
+            lq.scratch = lane_scratch;
+            lq.candidates = lane_candidates.data();
+            lane_query.push_back(lq);
             first_hit_rate.push_back(0);
         }
         set_isa(default_simd());
@@ -439,27 +460,19 @@ struct NativeChecker::Impl {
     // The batch through the lane path.
     std::int64_t first_lanes(const Model& m, std::size_t level_index, const double* q, std::size_t count,
                              std::size_t stride, bool planar_batch) {
-        const Level& l = m.levels[level_index];
-        lanes::Query lq{};
-        lq.base = static_cast<std::uint8_t>(l.base);
+        lanes::Query lq = lane_query[level_index];
         lq.planar = planar_batch;
-        lq.body_begin = l.body_begin, lq.body_end = l.body_end;
-        lq.pair_begin = l.pair_begin, lq.pair_end = l.pair_end;
-        lq.joint_offset = static_cast<std::uint32_t>(joint_offset(l.base));
-        lq.joints = lane_joints[level_index];
-        lq.reach = reach[level_index].data();
-        lq.fixed_clear = -1;
-        if (ball && !obstacles.empty() && l.base == BaseMode::None)
-            lq.fixed_clear = (planar_batch ? fixed_base_ball_clear<true>(m, level_index)
-                                           : fixed_base_ball_clear<false>(m, level_index)) ? 1 : 0;
-        const Pose& t = m.chain.base_pose;
-        std::copy(t.rot.m, t.rot.m + 9, lane_model.base_rot);
-        lane_model.base_pos[0] = t.pos.x, lane_model.base_pos[1] = t.pos.y, lane_model.base_pos[2] = t.pos.z;
+        if (lq.base == static_cast<std::uint8_t>(BaseMode::None)) {  // only a fixed base reads its pose
+            if (ball && !obstacles.empty())
+                lq.fixed_clear = (planar_batch ? fixed_base_ball_clear<true>(m, level_index)
+                                               : fixed_base_ball_clear<false>(m, level_index)) ? 1 : 0;
+            const Pose& t = m.chain.base_pose;
+            std::copy(t.rot.m, t.rot.m + 9, lane_model.base_rot);
+            lane_model.base_pos[0] = t.pos.x, lane_model.base_pos[1] = t.pos.y, lane_model.base_pos[2] = t.pos.z;
+        }
         lq.configs = q;
         lq.count = count;
         lq.stride = stride;
-        lq.scratch = lane_scratch;
-        lq.candidates = lane_candidates.data();
         return lane_first(lane_model, lq);
     }
 

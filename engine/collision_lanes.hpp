@@ -21,6 +21,9 @@ namespace qs::lanes {
 // path broadcasts their boxes once per call.
 constexpr std::uint32_t kLinearObstacles = 8;
 
+inline constexpr std::size_t kMaxLanes = 8;
+inline constexpr std::size_t kBoxFields = 6;
+
 struct Step {  // LinkStep in plain form
     double next_rot[9], next_pos[3];
     bool next_rotates;
@@ -60,6 +63,11 @@ struct Model {
     const Obstacle* obstacles;
     std::uint32_t obstacle_count;
     const double *olx, *oly, *olz, *ohx, *ohy, *ohz;  // obstacle boxes, SoA
+    // The same boxes broadcast: field f (lo x, hi x, lo y, hi y, lo z, hi z) of obstacle k is
+    // kMaxLanes copies at boxes + (k * kBoxFields + f) * kMaxLanes, 64-byte aligned. AVX2
+    // compares take a full vector from memory but no broadcast operand, and broadcasting once
+    // per call was a sixth of the planar snake's instructions and a tenth of narrow_passage's.
+    const double* boxes;
     const std::uint32_t *pair_a, *pair_b;
     double base_rot[9], base_pos[3];  // a fixed base's pose (read per call: callers may move it)
     bool world_planar;   // NativeChecker::Impl::planar
@@ -82,7 +90,6 @@ struct Query {
     bool planar;        // the planar path (NativeChecker::Impl::planar_path)
     std::uint32_t body_begin, body_end, pair_begin, pair_end;
     std::uint32_t joint_offset;
-    std::uint32_t joints;  // joint coordinates that the level's bodies depend on
     const double* reach;  // per frame of the level
     int fixed_clear;      // fixed base: whether its frame-0 ball is clear (0, 1); else -1
     const double* configs;
@@ -91,7 +98,6 @@ struct Query {
     std::uint32_t* candidates;  // obstacle_count entries
 };
 
-inline constexpr std::size_t kMaxLanes = 8;
 inline constexpr std::size_t kPerBody = 24;  // lane vectors per body in the scratch
 [[nodiscard]] constexpr std::size_t scratch_doubles(std::size_t bodies) { return bodies * kPerBody * kMaxLanes; }
 

@@ -30,10 +30,20 @@ constexpr std::uint8_t kBox = 0, kSphere = 1, kCapsule = 2;  // ShapeKind
 constexpr std::uint8_t kNone = 0, kR2 = 1, kSE2 = 2, kR3 = 3, kSE3 = 4;  // BaseMode
 constexpr double kSlack = 1 + 1e-12;  // np::kSlack
 
+// The intrinsics give one broadcast (from memory or a register); GCC 12 builds the loop's
+// vector with an unpack and an insert.
 [[gnu::always_inline]] inline vd splat(double x) {
+#if defined(__AVX512F__) && QS_LANES == 8
+    return (vd)_mm512_set1_pd(x);
+#elif defined(__AVX__) && QS_LANES == 4
+    return (vd)_mm256_set1_pd(x);
+#elif defined(__SSE2__) && QS_LANES == 2
+    return (vd)_mm_set1_pd(x);
+#else
     vd r = {};
     for (int l = 0; l < W; ++l) r[l] = x;
     return r;
+#endif
 }
 [[gnu::always_inline]] inline vi splat_i(long long x) {
     vi r = {};
@@ -46,10 +56,28 @@ constexpr double kSlack = 1 + 1e-12;  // np::kSlack
 [[gnu::always_inline]] inline vi ge(vd a, vd b) { return (vi)(a >= b); }
 // m ? a : b per lane (m all ones or all zeros).
 [[gnu::always_inline]] inline vd sel(vi m, vd a, vd b) { return (vd)((m & (vi)a) | (~m & (vi)b)); }
-// std::min(a, b) is (b < a) ? b : a; std::max(a, b) is (a < b) ? b : a: NaNs and signed zeros
-// pass as they do there.
-[[gnu::always_inline]] inline vd vmin(vd a, vd b) { return sel(lt(b, a), b, a); }
-[[gnu::always_inline]] inline vd vmax(vd a, vd b) { return sel(lt(a, b), b, a); }
+// MINPD (x, y) is (x < y) ? x : y and MAXPD (x, y) is (x > y) ? x : y, NaNs and signed zeros
+// included. (AVX-512 through GCC's builtins with a full mask: its _mm512_min_pd passes an
+// undefined operand through that trips GCC 12's -Wmaybe-uninitialized.)
+template <bool kMax>
+[[gnu::always_inline]] inline vd minmax_pd(vd x, vd y) {
+#if defined(__AVX512F__) && QS_LANES == 8 && defined(__clang__)
+    return (vd)(kMax ? _mm512_max_pd((__m512d)x, (__m512d)y) : _mm512_min_pd((__m512d)x, (__m512d)y));
+#elif defined(__AVX512F__) && QS_LANES == 8
+    return (vd)(kMax ? __builtin_ia32_maxpd512_mask((__v8df)x, (__v8df)y, (__v8df)x, (__mmask8)-1, _MM_FROUND_CUR_DIRECTION)
+                     : __builtin_ia32_minpd512_mask((__v8df)x, (__v8df)y, (__v8df)x, (__mmask8)-1, _MM_FROUND_CUR_DIRECTION));
+#elif defined(__AVX__) && QS_LANES == 4
+    return (vd)(kMax ? _mm256_max_pd((__m256d)x, (__m256d)y) : _mm256_min_pd((__m256d)x, (__m256d)y));
+#elif defined(__SSE2__) && QS_LANES == 2
+    return (vd)(kMax ? _mm_max_pd((__m128d)x, (__m128d)y) : _mm_min_pd((__m128d)x, (__m128d)y));
+#else
+    return kMax ? sel(gt(x, y), x, y) : sel(lt(x, y), x, y);
+#endif
+}
+// std::min(a, b) is (b < a) ? b : a and std::max(a, b) is (a < b) ? b : a: the instructions
+// above with the operands swapped, one instruction instead of a compare and a blend.
+[[gnu::always_inline]] inline vd vmin(vd a, vd b) { return minmax_pd<false>(b, a); }
+[[gnu::always_inline]] inline vd vmax(vd a, vd b) { return minmax_pd<true>(b, a); }
 [[gnu::always_inline]] inline vd vfabs(vd a) { return (vd)((vi)a & splat_i(0x7fffffffffffffffLL)); }
 
 [[gnu::always_inline]] inline Bits bits(vi m) {
@@ -165,13 +193,14 @@ template <int K>
     }
 }
 
-// next_frame (kinematics.hpp), in place.
-[[gnu::always_inline]] inline void next_frame(const Step& st, Frame3& f, const vd* joints) {
+// next_frame (kinematics.hpp), in place; joint(st) gives the lanes' coordinate of the step.
+template <class Joint>
+[[gnu::always_inline]] inline void next_frame(const Step& st, Frame3& f, const Joint& joint) {
     const V3 p = rotate_sparse_add(f.r, st.next_pos, st.next_sparsity, f.p);
     f.p[0] = p.x, f.p[1] = p.y, f.p[2] = p.z;
     if (st.next_rotates) mat_mul_const(f.r, st.next_rot, f.r);
     if (st.axis < 0) return;
-    const vd angle = splat(st.sign) * joints[st.coordinate];
+    const vd angle = splat(st.sign) * joint(st);
     switch (st.axis) {
         case 0: rotate_columns<0>(f.r, angle); break;
         case 1: rotate_columns<1>(f.r, angle); break;
@@ -192,11 +221,15 @@ template <int K>
     }
 }
 
-// NativeChecker::Impl::next_frame2, in place.
-[[gnu::always_inline]] inline void next_frame2(const Step& st, Frame2& f, const vd* joints) {
+// NativeChecker::Impl::next_frame2, in place, in two parts: the new origin (which the reach
+// test needs) and then the rotation (which needs the joint's sin_cos).
+[[gnu::always_inline]] inline void next_origin2(const Step& st, Frame2& f) {
     vd x, y;
     place2(f, st.next_pos, st.next_sparsity, x, y);
     f.x = x, f.y = y;
+}
+template <class Joint>
+[[gnu::always_inline]] inline void next_rotation2(const Step& st, Frame2& f, const Joint& joint) {
     if (st.next_rotates) {
         const double* b = st.next_rot;
         const vd m0 = f.m0 * splat(b[0]) + f.m1 * splat(b[3]);
@@ -207,7 +240,7 @@ template <int K>
     }
     if (st.axis < 0) return;
     vd sn, cs;
-    sin_cos(splat(st.sign) * joints[st.coordinate], sn, cs);
+    sin_cos(splat(st.sign) * joint(st), sn, cs);
     const vd a0 = f.m0, b0 = f.m1, a1 = f.m3, b1 = f.m4;
     f.m0 = cs * a0 + sn * b0;
     f.m1 = cs * b0 - sn * a0;
@@ -215,21 +248,32 @@ template <int K>
     f.m4 = cs * b1 - sn * a1;
 }
 
+enum : int { kOlx = 0, kOhx, kOly, kOhy, kOlz, kOhz };  // Model::boxes fields
+
+// Field f of obstacle k's box, broadcast (Model::boxes).
+[[gnu::always_inline]] inline vd box(const Model& m, std::uint32_t k, int f) {
+    return *reinterpret_cast<const vd_alias*>(m.boxes + (k * kBoxFields + static_cast<std::size_t>(f)) * kMaxLanes);
+}
+
 // NativeChecker::Impl::ball_clear: the lanes whose ball (c, r) misses every obstacle box.
+// kPlanar: cz = 0, whose term the scalar function adds as +0 to a sum of absolute values (the
+// same bits without it).
 template <bool kPlanar>
 [[gnu::always_inline]] inline Bits ball_clear(const Model& m, vd cx, vd cy, vd cz, double r) {
     if (r < 0) return kAllLanes;
-    const vd rr = splat(r) + splat(1e-9) * (vfabs(cx) + vfabs(cy) + vfabs(cz));
+    vd spread = vfabs(cx) + vfabs(cy);
+    if constexpr (!kPlanar) spread = spread + vfabs(cz);
+    const vd rr = splat(r) + splat(1e-9) * spread;
     const vd r2 = rr * rr;
     vi hit = splat_i(0);
     const vd zero = splat(0.0);
     for (std::uint32_t k = 0; k < m.obstacle_count; ++k) {
-        const vd dx = vmax(vmax(splat(m.olx[k]) - cx, cx - splat(m.ohx[k])), zero);
-        const vd dy = vmax(vmax(splat(m.oly[k]) - cy, cy - splat(m.ohy[k])), zero);
+        const vd dx = vmax(vmax(box(m, k, kOlx) - cx, cx - box(m, k, kOhx)), zero);
+        const vd dy = vmax(vmax(box(m, k, kOly) - cy, cy - box(m, k, kOhy)), zero);
         if constexpr (kPlanar) {
             hit |= le(dx * dx + dy * dy, r2);
         } else {
-            const vd dz = vmax(vmax(splat(m.olz[k]) - cz, cz - splat(m.ohz[k])), zero);
+            const vd dz = vmax(vmax(box(m, k, kOlz) - cz, cz - box(m, k, kOhz)), zero);
             hit |= le(dx * dx + dy * dy + dz * dz, r2);
         }
     }
@@ -248,19 +292,25 @@ enum : int { kA = 0, kB = 3, kLo = 6, kHi = 9, kRot = 12, kPos = 21 };
     }
 }
 
-// NativeChecker::Impl::place_body2.
+// NativeChecker::Impl::place_body2. Only the x and y bounds: every box of the planar path spans
+// z = 0, so no planar test reads the z bounds. A sphere's bounds are its centre -+ r, which is
+// what std::min and std::max of the centre with itself give.
 [[gnu::always_inline]] inline void place_body2(const Body& b, const Frame2& f, vd_alias* s) {
     vd ax, ay;
     place2(f, b.a, b.sparse_a, ax, ay);
-    s[kA] = ax, s[kA + 1] = ay, s[kA + 2] = splat(0);
+    const vd zero = splat(0), r = splat(b.radius);
+    s[kA] = ax, s[kA + 1] = ay, s[kA + 2] = zero;
     if (b.kind == kCapsule) {
         vd bx, by;
         place2(f, b.b, b.sparse_b, bx, by);
-        s[kB] = bx, s[kB + 1] = by, s[kB + 2] = splat(0);
+        s[kB] = bx, s[kB + 1] = by, s[kB + 2] = zero;
+        s[kLo] = vmin(ax, bx) - r, s[kLo + 1] = vmin(ay, by) - r;
+        s[kHi] = vmax(ax, bx) + r, s[kHi + 1] = vmax(ay, by) + r;
     } else {
-        s[kB] = ax, s[kB + 1] = ay, s[kB + 2] = splat(0);
+        s[kB] = ax, s[kB + 1] = ay, s[kB + 2] = zero;
+        s[kLo] = ax - r, s[kLo + 1] = ay - r;
+        s[kHi] = ax + r, s[kHi + 1] = ay + r;
     }
-    round_bounds(s, b.radius);
 }
 
 // NativeChecker::Impl::place_body.
@@ -323,8 +373,19 @@ inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
 // The lanes in `lanes` where body b (placed in s) overlaps obstacle k, as the scalar overlap()
 // decides: the cheap shortcuts of its first test in the lanes, the rest per lane in the scalar
 // function itself. Only the lowest hit matters to the caller; lanes above a hit are not tested.
+// The lanes of `maybe` in increasing order through the scalar exact test until one hits: that
+// lane's bit, or 0. Out of line: most candidates are decided by the shortcuts in the lanes.
+[[gnu::noinline]] inline Bits exact_scalar(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, Bits maybe) {
+    for (; maybe; maybe &= maybe - 1) {
+        const int l = __builtin_ctz(maybe);
+        if (m.obstacle_exact(m.context, lane_shape(b, s, l), k)) return 1u << l;  // the lanes above it do not matter
+    }
+    return 0;
+}
+
 template <bool kPlanar>
-inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, Bits lanes) {
+[[gnu::always_inline]] inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k,
+                                                  Bits lanes) {
     const Obstacle& o = m.obstacles[k];
     Bits yes = 0, maybe = lanes;
     if (b.kind != kBox && o.kind == kBox) {
@@ -372,37 +433,19 @@ inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std
     }
     // Lanes above the lowest certain hit do not matter.
     if (yes) maybe &= below(__builtin_ctz(yes));
-    for (; maybe; maybe &= maybe - 1) {
-        const int l = __builtin_ctz(maybe);
-        if (m.obstacle_exact(m.context, lane_shape(b, s, l), k)) {
-            yes |= 1u << l;
-            break;  // the lanes above it do not matter
-        }
-    }
+    if (maybe) [[unlikely]] yes |= exact_scalar(m, b, s, k, maybe);
     return yes;
 }
 
-// With obstacle_mode 0 (at most kLinearObstacles) the entry point broadcasts the boxes once per
-// call, not once per body and block: AVX2 compares take no broadcast operand, and the broadcasts
-// were a sixth of the planar snake's instructions.
-enum : int { kOlx = 0, kOhx, kOly, kOhy, kOlz, kOhz, kPerObstacle };
-
 // Obstacle k against the lanes of body b still in `lanes`; drops the lanes above a hit.
-// `boxes`: the broadcast obstacle boxes, or null. kPlanar: every box, the bodies' (place_body2)
-// and the obstacles', spans z = 0 (NativeChecker::Impl::planar), so the z overlap is certain.
+// kPlanar: every box, the bodies' (place_body2) and the obstacles', spans z = 0
+// (NativeChecker::Impl::planar), so the z overlap is certain.
 template <bool kPlanar>
 [[gnu::always_inline]] inline void test_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k,
-                                                 Bits& lanes, const vd* boxes) {
-    vi over;
-    if (boxes) {
-        const vd* o = boxes + kPerObstacle * k;
-        over = le(o[kOlx], s[kHi]) & le(s[kLo], o[kOhx]) & le(o[kOly], s[kHi + 1]) & le(s[kLo + 1], o[kOhy]);
-        if constexpr (!kPlanar) over &= le(o[kOlz], s[kHi + 2]) & le(s[kLo + 2], o[kOhz]);
-    } else {
-        over = le(splat(m.olx[k]), s[kHi]) & le(s[kLo], splat(m.ohx[k])) & le(splat(m.oly[k]), s[kHi + 1]) &
-               le(s[kLo + 1], splat(m.ohy[k]));
-        if constexpr (!kPlanar) over &= le(splat(m.olz[k]), s[kHi + 2]) & le(s[kLo + 2], splat(m.ohz[k]));
-    }
+                                                 Bits& lanes) {
+    vi over = le(box(m, k, kOlx), s[kHi]) & le(s[kLo], box(m, k, kOhx)) & le(box(m, k, kOly), s[kHi + 1]) &
+              le(s[kLo + 1], box(m, k, kOhy));
+    if constexpr (!kPlanar) over &= le(box(m, k, kOlz), s[kHi + 2]) & le(s[kLo + 2], box(m, k, kOhz));
     const Bits cand = bits(over) & lanes;
     if (!cand) return;
     const Bits yes = exact_obstacle<kPlanar>(m, b, s, k, cand);
@@ -411,14 +454,14 @@ template <bool kPlanar>
 
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
-inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes, const vd* boxes) {
+inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes) {
     const Bits start = lanes;
     if (m.obstacle_mode == 0) {
-        for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes, boxes);
+        for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes);
     } else {
         // The candidates of the lanes' union box.
-        double lo[3], hi[3];
-        for (int a = 0; a < 3; ++a) {
+        double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+        for (int a = 0; a < (kPlanar ? 2 : 3); ++a) {  // planar: no z bounds (place_body2), masks of x and y
             lo[a] = INFINITY, hi[a] = -INFINITY;
             for (Bits r = lanes; r; r &= r - 1) {
                 const int l = __builtin_ctz(r);
@@ -427,103 +470,207 @@ inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_
             }
         }
         const std::uint32_t n = m.candidates(m.context, lo, hi, q.candidates);
-        for (std::uint32_t j = 0; j < n && lanes; ++j) test_obstacle<kPlanar>(m, b, s, q.candidates[j], lanes, nullptr);
+        for (std::uint32_t j = 0; j < n && lanes; ++j) test_obstacle<kPlanar>(m, b, s, q.candidates[j], lanes);
     }
     return lanes == start ? W : __builtin_ctz(start & ~lanes);
 }
 
-template <bool kPlanar>
-inline int block(const Model& m, const Query& q, std::size_t c0, const vd* boxes) {
-    const std::size_t valid = q.count - c0 < static_cast<std::size_t>(W) ? q.count - c0 : W;
-    const double* base = q.configs + c0 * q.stride;
-    const std::size_t stride = q.stride;
-    const bool full = valid == static_cast<std::size_t>(W);
-    const auto load = [&](std::size_t j) {
+// A block's configurations: coordinate j of each lane. Lanes past the batch's end repeat its
+// last configuration (their verdicts are ignored).
+struct Configs {
+    const double* base;
+    std::size_t stride, valid;
+
+    Configs(const Query& q, std::size_t c0)
+        : base(q.configs + c0 * q.stride), stride(q.stride),
+          valid(q.count - c0 < static_cast<std::size_t>(W) ? q.count - c0 : W) {}
+    [[nodiscard]] bool full() const { return valid == static_cast<std::size_t>(W); }
+    [[gnu::always_inline]] vd load(std::size_t j) const {
         vd v = {};
-        if (full) {
+        if (full()) {
             for (int l = 0; l < W; ++l) v[l] = base[static_cast<std::size_t>(l) * stride + j];
-        } else {  // the last lanes repeat the last configuration
+        } else {
             for (int l = 0; l < W; ++l)
                 v[l] = base[(static_cast<std::size_t>(l) < valid ? static_cast<std::size_t>(l) : valid - 1) * stride + j];
         }
         return v;
-    };
-    Bits alive = below(static_cast<int>(valid));
+    }
+    // Coordinates j and j + 1 (j + 1 < stride) together: two-double loads and unpacks instead of
+    // one insert per lane and coordinate.
+    [[gnu::always_inline]] void load_pair(std::size_t j, vd& a, vd& b) const {
+#if defined(__AVX__) && QS_LANES == 4
+        if (full()) {
+            const double* p = base + j;
+            const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p)), _mm_loadu_pd(p + 2 * stride), 1);
+            const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + stride)), _mm_loadu_pd(p + 3 * stride), 1);
+            a = (vd)_mm256_unpacklo_pd(r02, r13);
+            b = (vd)_mm256_unpackhi_pd(r02, r13);
+            return;
+        }
+#elif defined(__SSE2__) && QS_LANES == 2
+        if (full()) {
+            const __m128d r0 = _mm_loadu_pd(base + j), r1 = _mm_loadu_pd(base + stride + j);
+            a = (vd)_mm_unpacklo_pd(r0, r1);
+            b = (vd)_mm_unpackhi_pd(r0, r1);
+            return;
+        }
+#endif
+        a = load(j), b = load(j + 1);
+    }
+};
+
+// The self pairs of the query's level among the lanes of `alive` (bodies placed in the
+// scratch): drops the lanes above a hit and records it in first_hit. kPlanar: the bodies' z
+// bounds are not kept (place_body2) and always overlap ([-r, r] each), so they are not tested.
+template <bool kPlanar>
+[[gnu::always_inline]] inline void self_pairs(const Model& m, const Query& q, const vd_alias* scratch, Bits& alive,
+                                              int& first_hit) {
+    for (std::uint32_t k = q.pair_begin; k < q.pair_end && alive; ++k) {
+        const std::uint32_t ia = m.pair_a[k], ib = m.pair_b[k];
+        const vd_alias* sa = scratch + (ia - q.body_begin) * kPerBody;
+        const vd_alias* sb = scratch + (ib - q.body_begin) * kPerBody;
+        // overlaps(body_box[a], body_box[b]) (broadphase.hpp).
+        vi over = le(sa[kLo], sb[kHi]) & le(sb[kLo], sa[kHi]) & le(sa[kLo + 1], sb[kHi + 1]) & le(sb[kLo + 1], sa[kHi + 1]);
+        if constexpr (!kPlanar) over &= le(sa[kLo + 2], sb[kHi + 2]) & le(sb[kLo + 2], sa[kHi + 2]);
+        for (Bits r = bits(over) & alive; r; r &= r - 1) {
+            const int l = __builtin_ctz(r);
+            if (m.pair_exact(m.context, lane_shape(m.bodies[ia], sa, l), lane_shape(m.bodies[ib], sb, l))) {
+                first_hit = l;
+                alive &= below(l);
+                break;
+            }
+        }
+    }
+}
+
+// Body b (placed in s) against the obstacles in the lanes of `test`: a hit drops the lanes above
+// it and is recorded in first_hit. Whether no lane is left alive.
+template <bool kPlanar>
+[[gnu::always_inline]] inline bool obstacles_end(const Model& m, const Query& q, const Body& b, const vd_alias* s,
+                                                 Bits test, Bits& alive, int& first_hit) {
+    if (!test) return false;
+    const int h = hit_obstacle<kPlanar>(m, q, b, s, test);
+    if (h == W) return false;
+    first_hit = h;
+    alive &= below(h);
+    return !alive;
+}
+
+// The first colliding lane of the block at c0 on the planar path (Query::planar), or -1: the
+// scalar path's collide_impl<false, true> in the lanes.
+inline int block2(const Model& m, const Query& q, std::size_t c0) {
+    const Configs c(q, c0);
+    Bits alive = below(static_cast<int>(c.valid));
     int first_hit = W;
-    const auto record = [&](int lane) {
-        first_hit = lane;
-        alive &= below(lane);
-    };
     const bool has_pairs = q.pair_begin < q.pair_end;
-    Bits clear0 = 0;  // lanes whose every body is known clear of every obstacle
-    vd q0 = {}, q1 = {}, q2 = {};
-    if (q.base != kNone) q0 = load(0), q1 = load(1);
-    if (q.base == kSE2 || q.base == kR3 || q.base == kSE3) q2 = load(2);
-    if (m.obstacle_count == 0) {
-        clear0 = kAllLanes;
-    } else if (m.ball) {
-        if (q.base == kNone) clear0 = q.fixed_clear == 1 ? kAllLanes : 0;
-        else if (q.base == kR2 || q.base == kSE2) clear0 = ball_clear<kPlanar>(m, q0, q1, splat(0), q.reach[0]);
-        else clear0 = ball_clear<kPlanar>(m, q0, q1, q2, q.reach[0]);
+    Bits clear0 = m.obstacle_count == 0 ? kAllLanes : 0;  // lanes whose every body is clear of every obstacle
+    Frame2 f;
+    // An SE(2) base's rotation is computed when a body or frame first needs it: bodies at the
+    // base origin (narrow_passage's disk) often end the block before (a hit, or clear balls).
+    bool turn_pending = false;
+    if (q.base == kNone) {
+        f = {splat(m.base_rot[0]), splat(m.base_rot[1]), splat(m.base_rot[3]), splat(m.base_rot[4]),
+             splat(m.base_pos[0]), splat(m.base_pos[1])};
+        if (q.fixed_clear == 1) clear0 = kAllLanes;
+    } else {  // R2, SE2
+        c.load_pair(0, f.x, f.y);
+        if (q.base == kR2) f.m0 = splat(1), f.m1 = splat(0), f.m3 = splat(0), f.m4 = splat(1);
+        else turn_pending = true;
+        if (!clear0 && m.ball) clear0 = ball_clear<true>(m, f.x, f.y, splat(0), q.reach[0]);
     }
     if (!has_pairs) {
         alive &= ~clear0;
         if (!alive) return -1;
     }
-    // Joint coordinates, loaded as the chain reaches them.
-    vd joints[64];
-    for (std::uint32_t j = 0; j < q.joints; ++j) joints[j] = load(q.joint_offset + j);
-
-    Frame3 f3;
-    Frame2 f2;
-    if constexpr (kPlanar) {
-        switch (q.base) {
-            case kR2: f2 = {splat(1), splat(0), splat(0), splat(1), q0, q1}; break;
-            case kSE2: {
-                vd sn, cs;
-                sin_cos(q2, sn, cs);
-                f2 = {cs, -sn, sn, cs, q0, q1};
-                break;
+    const auto turn = [&] {
+        vd sn, cs;
+        sin_cos(c.load(2), sn, cs);
+        f.m0 = cs, f.m1 = -sn, f.m3 = sn, f.m4 = cs;
+        turn_pending = false;
+    };
+    // A joint's coordinate is loaded when the chain reaches it.
+    const auto joint = [&](const Step& st) { return c.load(q.joint_offset + static_cast<std::size_t>(st.coordinate)); };
+    const bool ball_per_frame = m.ball && !has_pairs && m.obstacle_count > 0;
+    vd_alias* scratch = reinterpret_cast<vd_alias*>(q.scratch);
+    std::uint32_t placed = 0;
+    for (std::uint32_t i = q.body_begin; i < q.body_end; ++i) {
+        const Body& b = m.bodies[i];
+        for (; placed < b.frame; ++placed) {
+            const Step& st = m.steps[placed];
+            if (turn_pending) turn();
+            next_origin2(st, f);
+            // The reach test needs the new origin only: before the joint's sin_cos.
+            if (ball_per_frame) {
+                alive &= ~ball_clear<true>(m, f.x, f.y, splat(0), q.reach[placed + 1]);
+                if (!alive) return first_hit < W ? first_hit : -1;
             }
-            default:
-                f2 = {splat(m.base_rot[0]), splat(m.base_rot[1]), splat(m.base_rot[3]), splat(m.base_rot[4]),
-                      splat(m.base_pos[0]), splat(m.base_pos[1])};
-                break;
+            next_rotation2(st, f, joint);
         }
-    } else {
-        // base_frame (kinematics.cpp).
-        const vd zero = splat(0), one = splat(1);
-        for (int i = 0; i < 9; ++i) f3.r[i] = (i % 4 == 0) ? one : zero;
-        switch (q.base) {
-            case kNone:
-                for (int i = 0; i < 9; ++i) f3.r[i] = splat(m.base_rot[i]);
-                for (int a = 0; a < 3; ++a) f3.p[a] = splat(m.base_pos[a]);
-                break;
-            case kR2: f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = zero; break;
-            case kSE2: {
-                f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = zero;
-                vd s, c;
-                sin_cos(q2, s, c);
-                f3.r[0] = c, f3.r[1] = -s, f3.r[3] = s, f3.r[4] = c;
-                break;
-            }
-            case kR3: f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = q2; break;
-            default: {
-                f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = q2;
-                vd x = load(3), y = load(4), z = load(5), w = load(6);
-                vd n = x * x + y * y + z * z + w * w;
-                for (int l = 0; l < W; ++l) n[l] = std::sqrt(n[l]);
-                const vi pos = gt(n, zero);
-                x = sel(pos, x / n, zero), y = sel(pos, y / n, zero), z = sel(pos, z / n, zero), w = sel(pos, w / n, one);
-                const vd xx = x * x, yy = y * y, zz = z * z;
-                const vd xy = x * y, xz = x * z, yz = y * z;
-                const vd wx = w * x, wy = w * y, wz = w * z;
-                const vd two = splat(2);
-                f3.r[0] = one - two * (yy + zz), f3.r[1] = two * (xy - wz), f3.r[2] = two * (xz + wy);
-                f3.r[3] = two * (xy + wz), f3.r[4] = one - two * (xx + zz), f3.r[5] = two * (yz - wx);
-                f3.r[6] = two * (xz - wy), f3.r[7] = two * (yz + wx), f3.r[8] = one - two * (xx + yy);
-                break;
-            }
+        if (turn_pending && (b.sparse_a < 2 || (b.kind == kCapsule && b.sparse_b < 2))) turn();
+        vd_alias* s = scratch + (i - q.body_begin) * kPerBody;
+        place_body2(b, f, s);
+        if (obstacles_end<true>(m, q, b, s, alive & ~clear0, alive, first_hit)) return first_hit;
+    }
+    self_pairs<true>(m, q, scratch, alive, first_hit);
+    return first_hit < W ? first_hit : -1;
+}
+
+// The same for the 3D path: the scalar path's collide_impl<false, false> in the lanes.
+inline int block3(const Model& m, const Query& q, std::size_t c0) {
+    const Configs c(q, c0);
+    Bits alive = below(static_cast<int>(c.valid));
+    int first_hit = W;
+    const bool has_pairs = q.pair_begin < q.pair_end;
+    Bits clear0 = 0;  // lanes whose every body is known clear of every obstacle
+    vd q0 = {}, q1 = {}, q2 = {};
+    if (q.base != kNone) c.load_pair(0, q0, q1);
+    if (q.base == kSE2 || q.base == kR3 || q.base == kSE3) q2 = c.load(2);
+    if (m.obstacle_count == 0) {
+        clear0 = kAllLanes;
+    } else if (m.ball) {
+        if (q.base == kNone) clear0 = q.fixed_clear == 1 ? kAllLanes : 0;
+        else if (q.base == kR2 || q.base == kSE2) clear0 = ball_clear<false>(m, q0, q1, splat(0), q.reach[0]);
+        else clear0 = ball_clear<false>(m, q0, q1, q2, q.reach[0]);
+    }
+    if (!has_pairs) {
+        alive &= ~clear0;
+        if (!alive) return -1;
+    }
+    // A joint's coordinate is loaded when the chain reaches it.
+    const auto joint = [&](const Step& st) { return c.load(q.joint_offset + static_cast<std::size_t>(st.coordinate)); };
+    Frame3 f3;
+    // base_frame (kinematics.cpp).
+    const vd zero = splat(0), one = splat(1);
+    for (int i = 0; i < 9; ++i) f3.r[i] = (i % 4 == 0) ? one : zero;
+    switch (q.base) {
+        case kNone:
+            for (int i = 0; i < 9; ++i) f3.r[i] = splat(m.base_rot[i]);
+            for (int a = 0; a < 3; ++a) f3.p[a] = splat(m.base_pos[a]);
+            break;
+        case kR2: f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = zero; break;
+        case kSE2: {
+            f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = zero;
+            vd s, co;
+            sin_cos(q2, s, co);
+            f3.r[0] = co, f3.r[1] = -s, f3.r[3] = s, f3.r[4] = co;
+            break;
+        }
+        case kR3: f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = q2; break;
+        default: {
+            f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = q2;
+            vd x = c.load(3), y = c.load(4), z = c.load(5), w = c.load(6);
+            vd n = x * x + y * y + z * z + w * w;
+            for (int l = 0; l < W; ++l) n[l] = std::sqrt(n[l]);
+            const vi pos = gt(n, zero);
+            x = sel(pos, x / n, zero), y = sel(pos, y / n, zero), z = sel(pos, z / n, zero), w = sel(pos, w / n, one);
+            const vd xx = x * x, yy = y * y, zz = z * z;
+            const vd xy = x * y, xz = x * z, yz = y * z;
+            const vd wx = w * x, wy = w * y, wz = w * z;
+            const vd two = splat(2);
+            f3.r[0] = one - two * (yy + zz), f3.r[1] = two * (xy - wz), f3.r[2] = two * (xz + wy);
+            f3.r[3] = two * (xy + wz), f3.r[4] = one - two * (xx + zz), f3.r[5] = two * (yz - wx);
+            f3.r[6] = two * (xz - wy), f3.r[7] = two * (yz + wx), f3.r[8] = one - two * (xx + yy);
+            break;
         }
     }
     const bool ball_per_frame = m.ball && !has_pairs && m.obstacle_count > 0;
@@ -532,59 +679,23 @@ inline int block(const Model& m, const Query& q, std::size_t c0, const vd* boxes
     for (std::uint32_t i = q.body_begin; i < q.body_end; ++i) {
         const Body& b = m.bodies[i];
         for (; placed < b.frame; ++placed) {
-            if constexpr (kPlanar) {
-                next_frame2(m.steps[placed], f2, joints);
-                if (ball_per_frame) alive &= ~ball_clear<true>(m, f2.x, f2.y, splat(0), q.reach[placed + 1]);
-            } else {
-                next_frame(m.steps[placed], f3, joints);
-                if (ball_per_frame) alive &= ~ball_clear<false>(m, f3.p[0], f3.p[1], f3.p[2], q.reach[placed + 1]);
-            }
+            next_frame(m.steps[placed], f3, joint);
+            if (ball_per_frame) alive &= ~ball_clear<false>(m, f3.p[0], f3.p[1], f3.p[2], q.reach[placed + 1]);
             if (!alive) return first_hit < W ? first_hit : -1;
         }
         vd_alias* s = scratch + (i - q.body_begin) * kPerBody;
-        if constexpr (kPlanar) place_body2(b, f2, s);
-        else place_body(b, f3, s);
-        const Bits test = alive & ~clear0;
-        if (!test) continue;
-        const int h = hit_obstacle<kPlanar>(m, q, b, s, test, boxes);
-        if (h < W) {
-            record(h);
-            if (!alive) return first_hit;
-        }
+        place_body(b, f3, s);
+        if (obstacles_end<false>(m, q, b, s, alive & ~clear0, alive, first_hit)) return first_hit;
     }
-    for (std::uint32_t k = q.pair_begin; k < q.pair_end && alive; ++k) {
-        const std::uint32_t ia = m.pair_a[k], ib = m.pair_b[k];
-        const vd_alias* sa = scratch + (ia - q.body_begin) * kPerBody;
-        const vd_alias* sb = scratch + (ib - q.body_begin) * kPerBody;
-        // overlaps(body_box[a], body_box[b]) (broadphase.hpp).
-        const vi over = le(sa[kLo], sb[kHi]) & le(sb[kLo], sa[kHi]) & le(sa[kLo + 1], sb[kHi + 1]) &
-                        le(sb[kLo + 1], sa[kHi + 1]) & le(sa[kLo + 2], sb[kHi + 2]) & le(sb[kLo + 2], sa[kHi + 2]);
-        for (Bits r = bits(over) & alive; r; r &= r - 1) {
-            const int l = __builtin_ctz(r);
-            if (m.pair_exact(m.context, lane_shape(m.bodies[ia], sa, l), lane_shape(m.bodies[ib], sb, l))) {
-                record(l);
-                break;
-            }
-        }
-    }
+    self_pairs<false>(m, q, scratch, alive, first_hit);
     return first_hit < W ? first_hit : -1;
 }
 
 }  // namespace
 
 std::int64_t QS_LANES_ENTRY(const Model& m, const Query& q) {
-    vd broadcast[kPerObstacle * kLinearObstacles];
-    const vd* boxes = nullptr;
-    if (m.obstacle_mode == 0 && m.obstacle_count <= kLinearObstacles) {
-        for (std::uint32_t k = 0; k < m.obstacle_count; ++k) {
-            vd* o = broadcast + kPerObstacle * k;
-            o[kOlx] = splat(m.olx[k]), o[kOhx] = splat(m.ohx[k]), o[kOly] = splat(m.oly[k]);
-            o[kOhy] = splat(m.ohy[k]), o[kOlz] = splat(m.olz[k]), o[kOhz] = splat(m.ohz[k]);
-        }
-        boxes = broadcast;
-    }
     for (std::size_t c0 = 0; c0 < q.count; c0 += W) {
-        const int h = q.planar ? block<true>(m, q, c0, boxes) : block<false>(m, q, c0, boxes);
+        const int h = q.planar ? block2(m, q, c0) : block3(m, q, c0);
         if (h >= 0) return static_cast<std::int64_t>(c0) + h;
     }
     return -1;
