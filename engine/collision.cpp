@@ -353,21 +353,47 @@ struct NativeChecker::Impl {
         };
         lane_scratch = aligned64(lane_store);
         // The obstacle boxes broadcast once, here: each field of each box kMaxLanes times.
-        lane_box_store.resize(obstacles.size() * lanes::kBoxFields * lanes::kMaxLanes + 8);
-        double* boxes = aligned64(lane_box_store);
-        for (std::size_t k = 0; k < obstacles.size(); ++k) {
-            const double field[lanes::kBoxFields] = {olx[k], ohx[k], oly[k], ohy[k], olz[k], ohz[k]};
-            for (std::size_t f = 0; f < lanes::kBoxFields; ++f)
-                std::fill_n(boxes + (k * lanes::kBoxFields + f) * lanes::kMaxLanes, lanes::kMaxLanes, field[f]);
-        }
         lanes::Model& lm = lane_model;
+        // Groups of two neighbours in x (lanes::Model::group_begin), for the linear scan.
+        std::vector<Aabb> boxes(obstacles.size()), group_box;
+        for (std::size_t k = 0; k < boxes.size(); ++k) boxes[k] = {{olx[k], oly[k], olz[k]}, {ohx[k], ohy[k], ohz[k]}};
+        // Two obstacles or fewer make one group whose union box only adds a test (narrow_passage.qs).
+        if (linear && obstacles.size() > 2) {
+            std::vector<std::uint8_t> order(obstacles.size());
+            for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint8_t>(k);
+            std::stable_sort(order.begin(), order.end(), [&](std::uint8_t a, std::uint8_t c) {
+                return boxes[a].lo.x + boxes[a].hi.x < boxes[c].lo.x + boxes[c].hi.x;
+            });
+            for (std::size_t j = 0; j < order.size(); j += 2) {
+                lm.group_begin[lm.group_count] = static_cast<std::uint8_t>(j);
+                Aabb u = boxes[order[j]];
+                if (j + 1 < order.size()) {
+                    const Aabb& o = boxes[order[j + 1]];
+                    u = {{std::min(u.lo.x, o.lo.x), std::min(u.lo.y, o.lo.y), std::min(u.lo.z, o.lo.z)},
+                         {std::max(u.hi.x, o.hi.x), std::max(u.hi.y, o.hi.y), std::max(u.hi.z, o.hi.z)}};
+                }
+                group_box.push_back(u);
+                ++lm.group_count;
+            }
+            lm.group_begin[lm.group_count] = static_cast<std::uint8_t>(order.size());
+            std::copy(order.begin(), order.end(), lm.group_member);
+        }
+        const std::size_t box_count = obstacles.size() + group_box.size();
+        lane_box_store.resize(box_count * lanes::kBoxFields * lanes::kMaxLanes + 8);
+        double* boxes_out = aligned64(lane_box_store);
+        for (std::size_t k = 0; k < box_count; ++k) {
+            const Aabb& a = k < obstacles.size() ? boxes[k] : group_box[k - obstacles.size()];
+            const double field[lanes::kBoxFields] = {a.lo.x, a.hi.x, a.lo.y, a.hi.y, a.lo.z, a.hi.z};
+            for (std::size_t f = 0; f < lanes::kBoxFields; ++f)
+                std::fill_n(boxes_out + (k * lanes::kBoxFields + f) * lanes::kMaxLanes, lanes::kMaxLanes, field[f]);
+        }
         lm.steps = lane_steps.data();
         lm.bodies = lane_bodies.data();
         lm.obstacles = lane_obstacles.data();
         lm.obstacle_count = static_cast<std::uint32_t>(obstacles.size());
         lm.olx = olx.data(), lm.oly = oly.data(), lm.olz = olz.data();
         lm.ohx = ohx.data(), lm.ohy = ohy.data(), lm.ohz = ohz.data();
-        lm.boxes = boxes;
+        lm.boxes = boxes_out;
         lm.pair_a = m.self_pairs.a.data(), lm.pair_b = m.self_pairs.b.data();
         lm.world_planar = planar;
         lm.ball = ball;

@@ -68,6 +68,14 @@ struct Model {
     // compares take a full vector from memory but no broadcast operand, and broadcasting once
     // per call was a sixth of the planar snake's instructions and a tenth of narrow_passage's.
     const double* boxes;
+    // With obstacle_mode 0 the obstacles are tested in groups of up to two neighbours in x: the
+    // group's union box first (box number obstacle_count + g in `boxes`), then its members
+    // group_member[group_begin[g] .. group_begin[g + 1]). A body box that meets no member's box
+    // misses the union box too (the same comparisons), so only the work changes: on
+    // planar_snake.qs most bodies meet neither wall nor the posts between them. No groups
+    // (group_count 0): every obstacle in turn (two or fewer, where a group would only add a test).
+    std::uint32_t group_count;
+    std::uint8_t group_begin[kLinearObstacles + 1], group_member[kLinearObstacles];
     const std::uint32_t *pair_a, *pair_b;
     double base_rot[9], base_pos[3];  // a fixed base's pose (read per call: callers may move it)
     bool world_planar;   // NativeChecker::Impl::planar

@@ -393,25 +393,32 @@ template <bool kPlanar>
         if constexpr (kPlanar) {
             // np::segment_box_within_planar up to its piecewise minimisation.
             const vd px = splat(o.pos[0]), py = splat(o.pos[1]);
-            const vd ax = s[kA] - px, ay = s[kA + 1] - py, bx = s[kB] - px, by = s[kB + 1] - py;
-            vd pax = ax, pay = ay, pbx = bx, pby = by;
-            if (!o.aligned) {
-                const vd m0 = splat(o.rot[0]), m1 = splat(o.rot[1]), m3 = splat(o.rot[3]), m4 = splat(o.rot[4]);
-                pax = m0 * ax + m3 * ay, pay = m1 * ax + m4 * ay;
-                pbx = m0 * bx + m3 * by, pby = m1 * bx + m4 * by;
-            }
+            const vd ax = s[kA] - px, ay = s[kA + 1] - py;
+            vd pax = ax, pay = ay;
+            if (!o.aligned) pax = splat(o.rot[0]) * ax + splat(o.rot[3]) * ay, pay = splat(o.rot[1]) * ax + splat(o.rot[4]) * ay;
             const double gxs = (o.half[0] + limit) * kSlack, gys = (o.half[1] + limit) * kSlack;
-            const vd gx = splat(gxs), gy = splat(gys), ngx = splat(-gxs), ngy = splat(-gys);
-            const vi apart = gt(vmin(pax, pbx), gx) | lt(vmax(pax, pbx), ngx) | gt(vmin(pay, pby), gy) |
-                             lt(vmax(pay, pby), ngy);
-            const vd l2 = splat(limit * limit);
-            const auto out = [](vd v, double hv) {
-                const vd h = splat(hv), nh = splat(-hv);
-                const vd e = sel(lt(v, nh), v + h, sel(gt(v, h), v - h, splat(0.0)));
+            const vd gx = splat(gxs), gy = splat(gys), hx = splat(o.half[0]), hy = splat(o.half[1]), zero = splat(0);
+            // The scalar out(v, h) is e * e with e = v + h below -h, v - h above h, else 0: here
+            // max(0, |v| - h), which is e up to its sign (rounding is symmetric), 0 in between
+            // (|v| - h <= 0 there) and, as std::max(0.0, x), 0 for a NaN as the scalar e is.
+            const auto out = [zero](vd v, vd h) {
+                const vd e = vmax(zero, vfabs(v) - h);
                 return e * e;
             };
-            const vi touch = le(out(pax, o.half[0]) + out(pay, o.half[1]), l2) |
-                             le(out(pbx, o.half[0]) + out(pby, o.half[1]), l2);
+            const vd l2 = splat(limit * limit);
+            vi apart, touch;
+            if (b.kind == kSphere) {  // a = b: min and max of an end with itself are that end
+                apart = gt(vfabs(pax), gx) | gt(vfabs(pay), gy);  // pax > gx || pax < -gx, for NaNs too
+                touch = le(out(pax, hx) + out(pay, hy), l2);
+            } else {
+                const vd bx = s[kB] - px, by = s[kB + 1] - py;
+                vd pbx = bx, pby = by;
+                if (!o.aligned)
+                    pbx = splat(o.rot[0]) * bx + splat(o.rot[3]) * by, pby = splat(o.rot[1]) * bx + splat(o.rot[4]) * by;
+                const vd ngx = splat(-gxs), ngy = splat(-gys);
+                apart = gt(vmin(pax, pbx), gx) | lt(vmax(pax, pbx), ngx) | gt(vmin(pay, pby), gy) | lt(vmax(pay, pby), ngy);
+                touch = le(out(pax, hx) + out(pay, hy), l2) | le(out(pbx, hx) + out(pby, hy), l2);
+            }
             const Bits no = bits(apart) & lanes;
             yes = bits(touch) & lanes & ~no;
             maybe = lanes & ~no & ~yes;
@@ -440,13 +447,19 @@ template <bool kPlanar>
 // Obstacle k against the lanes of body b still in `lanes`; drops the lanes above a hit.
 // kPlanar: every box, the bodies' (place_body2) and the obstacles', spans z = 0
 // (NativeChecker::Impl::planar), so the z overlap is certain.
+// The lanes where body b's box (placed in s) meets box k of Model::boxes (overlaps, broadphase.hpp).
 template <bool kPlanar>
-[[gnu::always_inline]] inline void test_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k,
-                                                 Bits& lanes) {
+[[gnu::always_inline]] inline Bits box_meets(const Model& m, const vd_alias* s, std::uint32_t k) {
     vi over = le(box(m, k, kOlx), s[kHi]) & le(s[kLo], box(m, k, kOhx)) & le(box(m, k, kOly), s[kHi + 1]) &
               le(s[kLo + 1], box(m, k, kOhy));
     if constexpr (!kPlanar) over &= le(box(m, k, kOlz), s[kHi + 2]) & le(s[kLo + 2], box(m, k, kOhz));
-    const Bits cand = bits(over) & lanes;
+    return bits(over);
+}
+
+template <bool kPlanar>
+[[gnu::always_inline]] inline void test_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k,
+                                                 Bits& lanes) {
+    const Bits cand = box_meets<kPlanar>(m, s, k) & lanes;
     if (!cand) return;
     const Bits yes = exact_obstacle<kPlanar>(m, b, s, k, cand);
     if (yes) lanes &= below(__builtin_ctz(yes));
@@ -454,10 +467,16 @@ template <bool kPlanar>
 
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
-inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes) {
+[[gnu::always_inline]] inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes) {
     const Bits start = lanes;
-    if (m.obstacle_mode == 0) {
+    if (m.obstacle_mode == 0 && !m.group_count) {
         for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes);
+    } else if (m.obstacle_mode == 0) {
+        for (std::uint32_t g = 0; g < m.group_count && lanes; ++g) {
+            const std::uint32_t first = m.group_begin[g], end = m.group_begin[g + 1];
+            if (end - first > 1 && !(box_meets<kPlanar>(m, s, m.obstacle_count + g) & lanes)) continue;
+            for (std::uint32_t j = first; j < end && lanes; ++j) test_obstacle<kPlanar>(m, b, s, m.group_member[j], lanes);
+        }
     } else {
         // The candidates of the lanes' union box.
         double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
