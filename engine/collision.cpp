@@ -378,7 +378,7 @@ struct NativeChecker::Impl {
             lm.group_begin[lm.group_count] = static_cast<std::uint8_t>(order.size());
             std::copy(order.begin(), order.end(), lm.group_member);
         }
-        const std::size_t box_count = obstacles.size() + group_box.size();
+        const std::size_t box_count = linear ? obstacles.size() + group_box.size() : 0;
         lane_box_store.resize(box_count * lanes::kBoxFields * lanes::kMaxLanes + 8);
         double* boxes_out = aligned64(lane_box_store);
         for (std::size_t k = 0; k < box_count; ++k) {
@@ -393,7 +393,7 @@ struct NativeChecker::Impl {
         lm.obstacle_count = static_cast<std::uint32_t>(obstacles.size());
         lm.olx = olx.data(), lm.oly = oly.data(), lm.olz = olz.data();
         lm.ohx = ohx.data(), lm.ohy = ohy.data(), lm.ohz = ohz.data();
-        lm.boxes = boxes_out;
+        lm.boxes = linear ? boxes_out : nullptr;
         lm.pair_a = m.self_pairs.a.data(), lm.pair_b = m.self_pairs.b.data();
         lm.world_planar = planar;
         lm.ball = ball;

@@ -63,10 +63,12 @@ struct Model {
     const Obstacle* obstacles;
     std::uint32_t obstacle_count;
     const double *olx, *oly, *olz, *ohx, *ohy, *ohz;  // obstacle boxes, SoA
-    // The same boxes broadcast: field f (lo x, hi x, lo y, hi y, lo z, hi z) of obstacle k is
-    // kMaxLanes copies at boxes + (k * kBoxFields + f) * kMaxLanes, 64-byte aligned. AVX2
-    // compares take a full vector from memory but no broadcast operand, and broadcasting once
-    // per call was a sixth of the planar snake's instructions and a tenth of narrow_passage's.
+    // With obstacle_mode 0, the same boxes broadcast: field f (lo x, hi x, lo y, hi y, lo z,
+    // hi z) of obstacle k is kMaxLanes copies at boxes + (k * kBoxFields + f) * kMaxLanes,
+    // 64-byte aligned. AVX2 compares take a full vector from memory but no broadcast operand,
+    // and broadcasting once per call was a sixth of the planar snake's instructions and a tenth
+    // of narrow_passage's. Else null: the masks' candidates are scattered, and kuka_iiwa.qs ran
+    // ~3% slower from the table than with a broadcast per use (the same instruction count).
     const double* boxes;
     // With obstacle_mode 0 the obstacles are tested in groups of up to two neighbours in x: the
     // group's union box first (box number obstacle_count + g in `boxes`), then its members

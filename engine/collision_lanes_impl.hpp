@@ -250,9 +250,18 @@ template <class Joint>
 
 enum : int { kOlx = 0, kOhx, kOly, kOhy, kOlz, kOhz };  // Model::boxes fields
 
-// Field f of obstacle k's box, broadcast (Model::boxes).
+// Field f of obstacle k's box, broadcast: from Model::boxes, or without it (the masks' scenes)
+// from the SoA arrays.
 [[gnu::always_inline]] inline vd box(const Model& m, std::uint32_t k, int f) {
-    return *reinterpret_cast<const vd_alias*>(m.boxes + (k * kBoxFields + static_cast<std::size_t>(f)) * kMaxLanes);
+    if (m.boxes) return *reinterpret_cast<const vd_alias*>(m.boxes + (k * kBoxFields + static_cast<std::size_t>(f)) * kMaxLanes);
+    switch (f) {
+        case kOlx: return splat(m.olx[k]);
+        case kOhx: return splat(m.ohx[k]);
+        case kOly: return splat(m.oly[k]);
+        case kOhy: return splat(m.ohy[k]);
+        case kOlz: return splat(m.olz[k]);
+        default: return splat(m.ohz[k]);
+    }
 }
 
 // NativeChecker::Impl::ball_clear: the lanes whose ball (c, r) misses every obstacle box.
@@ -447,6 +456,12 @@ template <bool kPlanar>
 // Obstacle k against the lanes of body b still in `lanes`; drops the lanes above a hit.
 // kPlanar: every box, the bodies' (place_body2) and the obstacles', spans z = 0
 // (NativeChecker::Impl::planar), so the z overlap is certain.
+// exact_obstacle<false> out of line, as it was before the planar shortcuts were inlined: inline,
+// kuka_iiwa.qs ran ~2% slower at the same instruction count.
+[[gnu::noinline]] inline Bits exact_obstacle3(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, Bits lanes) {
+    return exact_obstacle<false>(m, b, s, k, lanes);
+}
+
 // The lanes where body b's box (placed in s) meets box k of Model::boxes (overlaps, broadphase.hpp).
 template <bool kPlanar>
 [[gnu::always_inline]] inline Bits box_meets(const Model& m, const vd_alias* s, std::uint32_t k) {
@@ -461,13 +476,13 @@ template <bool kPlanar>
                                                  Bits& lanes) {
     const Bits cand = box_meets<kPlanar>(m, s, k) & lanes;
     if (!cand) return;
-    const Bits yes = exact_obstacle<kPlanar>(m, b, s, k, cand);
+    const Bits yes = kPlanar ? exact_obstacle<true>(m, b, s, k, cand) : exact_obstacle3(m, b, s, k, cand);
     if (yes) lanes &= below(__builtin_ctz(yes));
 }
 
 // Lowest lane (of `lanes`) where body b hits an obstacle, or W.
 template <bool kPlanar>
-[[gnu::always_inline]] inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes) {
+inline int hit_obstacle(const Model& m, const Query& q, const Body& b, const vd_alias* s, Bits lanes) {
     const Bits start = lanes;
     if (m.obstacle_mode == 0 && !m.group_count) {
         for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes);
