@@ -62,8 +62,9 @@ struct PlanResult {
     double time_s = 0;            // whole run, shortcutting included
     double simplify_time_s = 0;
     // Within time_s, not shortcutting: re-checking connected full-level paths at the fine
-    // resolution with the fine checker (FCL by default). A fixed cost of every solved run that
-    // dominates short ones, so benchmarks report it apart.
+    // resolution with the fine checker (FCL's verdicts: engine/certified_checker.hpp in qsplan).
+    // A fixed cost of every solved run, which dominated short ones while FCL alone paid it, so
+    // benchmarks report it apart.
     double recheck_time_s = 0;
     std::uint64_t iterations = 0;  // GrowQRRT calls
     std::vector<LevelReport> levels;
