@@ -21,10 +21,15 @@ add_library(qs_engine STATIC
 # nearest.cpp): the rest of the build, and so the program on a CPU without them, stays plain x86-64.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   target_sources(qs_engine PRIVATE collision_lanes_avx2.cpp collision_lanes_avx512.cpp nearest_keys_avx2.cpp)
-  set_source_files_properties(collision_lanes_avx2.cpp nearest_keys_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  set_source_files_properties(collision_lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(nearest_keys_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  # The lane units neither throw nor unwind: without exceptions they emit no personality
+  # reference (a weak symbol that tests/lanes_symbols_test.sh refuses), which the sanitizer
+  # build's landing pads otherwise bring.
+  set_source_files_properties(collision_lanes_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-fno-exceptions")
+  set_source_files_properties(collision_lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-fno-exceptions")
   target_compile_definitions(qs_engine PRIVATE QS_WIDE_LANES=1)
 endif()
+set_source_files_properties(collision_lanes_sse2.cpp PROPERTIES COMPILE_OPTIONS "-fno-exceptions")
 target_include_directories(qs_engine PUBLIC ${PROJECT_SOURCE_DIR} ${TL_EXPECTED_INCLUDE})
 target_link_libraries(qs_engine PUBLIC Threads::Threads)
 set_target_properties(qs_engine PROPERTIES LINKER_LANGUAGE CXX)

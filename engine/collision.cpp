@@ -528,13 +528,13 @@ struct NativeChecker::Impl {
         return o;
     }
     // The lane path's way back to the scalar exact tests: the same functions collide_impl calls.
-    static bool lane_obstacle_exact(void* context, const lanes::Shape& s, std::uint32_t k) {
+    static bool lane_obstacle_exact(void* context, const lanes::Shape& s, std::uint32_t k) noexcept {
         return static_cast<const Impl*>(context)->overlap(to_shape(s), k);
     }
-    static bool lane_pair_exact(void*, const lanes::Shape& a, const lanes::Shape& b) {
+    static bool lane_pair_exact(void*, const lanes::Shape& a, const lanes::Shape& b) noexcept {
         return np::overlap(to_shape(a), to_shape(b));
     }
-    static bool lane_segment_box_rest(const double* la, const double* lb, const double* h, double l2) {
+    static bool lane_segment_box_rest(const double* la, const double* lb, const double* h, double l2) noexcept {
         return np::local_segment_box_sq<true>({la[0], la[1], la[2]}, {lb[0], lb[1], lb[2]}, {h[0], h[1], h[2]}, l2) <= l2;
     }
 

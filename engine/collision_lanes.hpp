@@ -109,11 +109,12 @@ struct Model {
     Masks masks;
     Near near;
     void* context;  // the NativeChecker::Impl, for the callbacks
-    // The scalar exact tests (collision.cpp), the same functions the scalar path calls.
-    bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k);
-    bool (*pair_exact)(void* context, const Shape& a, const Shape& b);
+    // The scalar exact tests (collision.cpp), the same functions the scalar path calls. noexcept:
+    // the lane units are built without exceptions (engine/CMakeLists.txt).
+    bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k) noexcept;
+    bool (*pair_exact)(void* context, const Shape& a, const Shape& b) noexcept;
     // np::local_segment_box_sq<true>(la, lb, h, l2) <= l2: the last step of segment_box_within_radii.
-    bool (*segment_box_rest)(const double la[3], const double lb[3], const double h[3], double l2);
+    bool (*segment_box_rest)(const double la[3], const double lb[3], const double h[3], double l2) noexcept;
 };
 
 struct Query {
