@@ -913,12 +913,14 @@ struct JointsFloat {
 struct PoseFilter {
     using v4f = float __attribute__((vector_size(16)));
     double e0 = 0;
+    bool usable = true;  // the query's floats are within the derivation's range
     float qf[kMaxStride];
     PoseFilter(const double* q, std::size_t n, double tree_abs_max, double w_rot) {
         double m = tree_abs_max;
         for (std::size_t k = 0; k < n; ++k) {
             qf[k] = static_cast<float>(q[k]);
             m = std::max(m, std::fabs(q[k]));
+            usable = usable && std::fabs(q[k]) <= 1e30;  // (false for a NaN, which max skips)
         }
         m = std::max(m, 1.0 + 0x1p-20);  // quaternion components
         e0 = (0x1p15 * 0x1p-24 * m * (1 + w_rot) + 64 * 0x1p-24) * (1 + 1e-12);
@@ -1116,11 +1118,9 @@ std::int64_t NearestIndex::nearest(const double* q) const {
         };
         if (filter.usable) return run_float(Strides{});
     }
-    if (float_layout_ && float_ok_ && !joints_wrap_ && (layout_ == Layout::SE2 || layout_ == Layout::SE3)) {
+    if (float_layout_ && !flat_layout_ && float_ok_) {  // SE(2), SE(3) without wrapped joints
         const PoseFilter filter(q, stride_, float_abs_max_, s.w_rot);
-        bool usable = true;
-        for (std::size_t k = 0; k < stride_; ++k) usable = usable && std::fabs(q[k]) <= 1e30;
-        if (usable) return layout_ == Layout::SE2 ? search(PoseFloat<2, 1>{s, &filter}, q) : search(PoseFloat<3, 2>{s, &filter}, q);
+        if (filter.usable) return layout_ == Layout::SE2 ? search(PoseFloat<2, 1>{s, &filter}, q) : search(PoseFloat<3, 2>{s, &filter}, q);
     }
     switch (layout_) {
         case Layout::Joints:

@@ -101,7 +101,8 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
         // Runs come in sweep-point order, so a worker rebuilds its checkers about once per point.
         w.native = std::make_unique<NativeChecker>(p.model);
         w.fcl = std::make_unique<FclChecker>(p.model);
-        w.fine = std::make_unique<CertifiedChecker>(p.model, *w.fcl);
+        // (Not with --checker fcl, which re-checks with FCL itself.)
+        w.fine = options_.fcl_planning ? nullptr : std::make_unique<CertifiedChecker>(p.model, *w.fcl);
         w.point = static_cast<int>(spec.assignment);
     }
     Settings settings = p.settings;

@@ -7,6 +7,12 @@ import json
 import sys
 
 
+def median(xs):
+    xs = sorted(xs)
+    n = len(xs)
+    return (xs[n // 2] + xs[(n - 1) // 2]) / 2 if n else float("nan")
+
+
 def main():
     out, scenes = sys.argv[1], sys.argv[2:]
     print("\nus/node: solve time per tree node (all levels), median over the runs; us/check: solve time per")
@@ -37,10 +43,8 @@ def main():
                     # Solve time over a run's count (tree nodes of all levels, or collision
                     # checks), median over the runs: the planners' throughput, apart from how
                     # many nodes or iterations a seed happens to need.
-                    xs = sorted(r["time_s"] / max(1, count(r)) * 1e6 for r in mine
-                                if r["tool"] == tool and "error" not in r)
-                    n = len(xs)
-                    return (xs[n // 2] + xs[(n - 1) // 2]) / 2 if n else float("nan")
+                    return median(r["time_s"] / max(1, count(r)) * 1e6 for r in mine
+                                  if r["tool"] == tool and "error" not in r)
 
                 def us_per_node(tool):
                     return median_per(tool, lambda r: sum(r["nodes"]))
@@ -48,9 +52,8 @@ def main():
                 def us_per_check(tool):
                     return median_per(tool, lambda r: r.get("collision_checks", 0))
 
-                growth = sorted(r["time_s"] - r.get("recheck_time_s", 0.0) for r in mine
-                                if r["tool"] == "qsplan" and "error" not in r)
-                g = (growth[len(growth) // 2] + growth[(len(growth) - 1) // 2]) / 2
+                g = median(r["time_s"] - r.get("recheck_time_s", 0.0) for r in mine
+                           if r["tool"] == "qsplan" and "error" not in r)
                 errors = sum(1 for r in mine if "error" in r)
                 # A median at the time limit is an unsolved run: the ratio is then a bound.
                 q_out, o_out = v["qsplan_median"] >= limit, v["ompl_median"] >= limit

@@ -262,9 +262,11 @@ int plan(Args args) {
 
     // Native planning re-checks its paths with FCL's verdicts, certified natively where it can
     // (engine/certified_checker.hpp); --checker fcl uses FCL for everything.
-    CertifiedChecker fine(model, fcl);
-    const PlanResult r = a.checker == "fcl" ? plan_qrrt(model, *seq, st, fcl, fcl, &g_stop)
-                                            : plan_qrrt(model, *seq, st, native, fine, &g_stop);
+    const PlanResult r = [&] {
+        if (a.checker == "fcl") return plan_qrrt(model, *seq, st, fcl, fcl, &g_stop);
+        CertifiedChecker fine(model, fcl);
+        return plan_qrrt(model, *seq, st, native, fine, &g_stop);
+    }();
     if (r.stop == StopReason::Interrupted || g_stop.load()) {
         std::fprintf(stderr, "qsplan: interrupted after %.3f s, %llu iterations; no output written\n", r.time_s,
                      static_cast<unsigned long long>(r.iterations));
