@@ -121,6 +121,10 @@ struct NativeChecker::Impl {
     // Per level, a lanes::Query with everything but the batch filled in: the per-call set-up
     // was a sixth of narrow_passage's instructions (its calls average six configurations).
     std::vector<lanes::Query> lane_query;
+    // The every-verdict sieve's room (lanes::Query::pending): kSieveChunk configurations of the
+    // widest level.
+    std::vector<double> lane_pending;
+    std::vector<std::uint32_t> lane_pending_index;
     // Per level, how often a batch's first configuration collides (fixed point, 4096 = always,
     // a moving average over ~16 batches). When it mostly does (the planar arms: 99.9% of
     // uniform samples collide, nearly all at the first configuration), that configuration goes
@@ -129,6 +133,7 @@ struct NativeChecker::Impl {
     std::vector<std::int32_t> first_hit_rate;
     SimdIsa isa = SimdIsa::Scalar;
     std::int64_t (*lane_first)(const lanes::Model&, const lanes::Query&) = nullptr;
+    std::size_t (*lane_all)(const lanes::Model&, const lanes::Query&, std::uint8_t*) = nullptr;
 
     explicit Impl(const Model& m) {
         const Obstacles& o = m.obstacles;
@@ -479,6 +484,10 @@ struct NativeChecker::Impl {
         lm.obstacle_exact = &lane_obstacle_exact;
         lm.pair_exact = &lane_pair_exact;
         lm.segment_box_rest = &lane_segment_box_rest;
+        std::size_t widest = 1;
+        for (const Level& l : m.levels) widest = std::max<std::size_t>(widest, l.stride);
+        lane_pending.resize(lanes::kSieveChunk * widest);
+        lane_pending_index.resize(lanes::kSieveChunk);
         for (const Level& l : m.levels) {
             bool level_ok = ok && l.body_begin <= l.body_end;
             for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
@@ -495,6 +504,8 @@ struct NativeChecker::Impl {
             lq.fixed_clear = -1;
             lq.stride = l.stride;
             lq.scratch = lane_scratch;
+            lq.pending = lane_pending.data();
+            lq.pending_index = lane_pending_index.data();
             lane_query.push_back(lq);
             first_hit_rate.push_back(0);
         }
@@ -505,11 +516,11 @@ struct NativeChecker::Impl {
         if (!simd_supported(want)) return false;
         isa = want;
         switch (want) {
-            case SimdIsa::Scalar: lane_first = nullptr; break;
-            case SimdIsa::Sse2: lane_first = &lanes::first_sse2; break;
+            case SimdIsa::Scalar: lane_first = nullptr, lane_all = nullptr; break;
+            case SimdIsa::Sse2: lane_first = &lanes::first_sse2, lane_all = &lanes::all_sse2; break;
 #ifdef QS_WIDE_LANES
-            case SimdIsa::Avx2: lane_first = &lanes::first_avx2; break;
-            case SimdIsa::Avx512: lane_first = &lanes::first_avx512; break;
+            case SimdIsa::Avx2: lane_first = &lanes::first_avx2, lane_all = &lanes::all_avx2; break;
+            case SimdIsa::Avx512: lane_first = &lanes::first_avx512, lane_all = &lanes::all_avx512; break;
 #endif
             default: return false;
         }
@@ -551,9 +562,9 @@ struct NativeChecker::Impl {
         return known == 1;
     }
 
-    // The batch through the lane path.
-    std::int64_t first_lanes(const Model& m, std::size_t level_index, const double* q, std::size_t count,
-                             std::size_t stride, bool planar_batch) {
+    // The batch's lane query (the level's, with the fixed base's pose and the batch).
+    lanes::Query lane_batch(const Model& m, std::size_t level_index, const double* q, std::size_t count,
+                            std::size_t stride, bool planar_batch) {
         lanes::Query lq = lane_query[level_index];
         lq.planar = planar_batch;
         if (lq.base == static_cast<std::uint8_t>(BaseMode::None)) {  // only a fixed base reads its pose
@@ -567,7 +578,7 @@ struct NativeChecker::Impl {
         lq.configs = q;
         lq.count = count;
         lq.stride = stride;
-        return lane_first(lane_model, lq);
+        return lq;
     }
 
     // The frame-0 reach test of a moving base, per level, is skipped while it rarely succeeds
@@ -883,9 +894,10 @@ std::int64_t NativeChecker::first_collision(std::size_t level, std::span<const d
             return 0;
         }
         const std::size_t count = configs.size() / stride;
-        const std::int64_t h = count - from >= 2 ? im.first_lanes(*model_, level, configs.data() + from * stride,
-                                                                  count - from, stride, planar)
-                                                 : scalar(from, count - from);
+        const std::int64_t h =
+            count - from >= 2
+                ? im.lane_first(im.lane_model, im.lane_batch(*model_, level, configs.data() + from * stride, count - from, stride, planar))
+                : scalar(from, count - from);
         const std::int64_t hit = h < 0 ? -1 : h + static_cast<std::int64_t>(from);
         rate += ((hit == 0 ? 4096 : 0) - rate) / 16;
         checks_ += hit < 0 ? count : static_cast<std::size_t>(hit) + 1;
@@ -895,6 +907,28 @@ std::int64_t NativeChecker::first_collision(std::size_t level, std::span<const d
     const std::int64_t hit = scalar(0, count);
     checks_ += hit < 0 ? count : static_cast<std::size_t>(hit) + 1;
     return hit;
+}
+
+std::size_t NativeChecker::collisions(std::size_t level, std::span<const double> configs,
+                                     std::span<std::uint8_t> in_collision) {
+    Impl& im = *impl_;
+    const std::size_t stride = model_->levels[level].stride;
+    const std::size_t count = stride ? configs.size() / stride : 1;
+    assert(in_collision.size() >= count);
+    checks_ += count;
+    const bool planar = im.planar_path(*model_, level);
+    if (count >= 2 && im.lane_all && im.lane_level_ok[level])
+        return im.lane_all(im.lane_model, im.lane_batch(*model_, level, configs.data(), count, stride, planar),
+                           in_collision.data());
+    std::size_t hits = 0;
+    for (std::size_t c = 0; c < count; ++c) {
+        const double* q = configs.data() + c * stride;
+        const bool hit = planar ? im.first<true>(*model_, level, q, 1, stride) == 0
+                                : im.first<false>(*model_, level, q, 1, stride) == 0;
+        in_collision[c] = hit ? 1 : 0;
+        hits += hit ? 1 : 0;
+    }
+    return hits;
 }
 
 bool NativeChecker::set_simd(SimdIsa isa) { return impl_->set_isa(isa); }

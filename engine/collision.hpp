@@ -42,6 +42,11 @@ public:
     [[nodiscard]] bool is_free(std::size_t level, const double* q) {
         return first_collision(level, {q, model_->levels[level].stride}) < 0;
     }
+    // A verdict for every configuration in `configs`: in_collision[i] is 1 when configuration i
+    // collides, else 0 (in_collision holds at least as many entries). Returns how many collide.
+    // The same verdicts as first_collision; a batch of independent samples costs less this way,
+    // since no hit ends the batch and lanes beside a hit are not computed again.
+    std::size_t collisions(std::size_t level, std::span<const double> configs, std::span<std::uint8_t> in_collision);
     // The first contact found, for diagnostics (slow path, not for planning).
     [[nodiscard]] std::optional<Contact> find_contact(std::size_t level, const double* q);
 

@@ -127,7 +127,13 @@ struct Query {
     const double* configs;
     std::size_t count, stride;
     double* scratch;            // kScratchDoubles(bodies) doubles, 64-byte aligned
+    // For the every-verdict entry's sieve (all_*): room for kSieveChunk configurations of the
+    // level's stride, and their indices.
+    double* pending;
+    std::uint32_t* pending_index;
 };
+
+inline constexpr std::size_t kSieveChunk = 512;  // configurations sieved before the chain runs
 
 inline constexpr std::size_t kPerBody = 24;  // lane vectors per body in the scratch
 [[nodiscard]] constexpr std::size_t scratch_doubles(std::size_t bodies) { return bodies * kPerBody * kMaxLanes; }
@@ -136,5 +142,10 @@ inline constexpr std::size_t kPerBody = 24;  // lane vectors per body in the scr
 std::int64_t first_sse2(const Model& m, const Query& q);
 std::int64_t first_avx2(const Model& m, const Query& q);
 std::int64_t first_avx512(const Model& m, const Query& q);
+// Every configuration's verdict, in_collision[i] for configuration i (q.count of them); returns
+// how many collide (NativeChecker::collisions).
+std::size_t all_sse2(const Model& m, const Query& q, std::uint8_t* in_collision);
+std::size_t all_avx2(const Model& m, const Query& q, std::uint8_t* in_collision);
+std::size_t all_avx512(const Model& m, const Query& q, std::uint8_t* in_collision);
 
 }  // namespace qs::lanes

@@ -1,6 +1,6 @@
 // The lane path's body (see collision_lanes.hpp), included once per instruction set by
-// collision_lanes_{sse2,avx2,avx512}.cpp with QS_LANES (lanes per register) and QS_LANES_ENTRY
-// (the entry point's name) defined. Everything lives in an anonymous namespace: each of those
+// collision_lanes_{sse2,avx2,avx512}.cpp with QS_LANES (lanes per register), QS_LANES_ENTRY and
+// QS_LANES_ALL_ENTRY (the entry points' names) defined. Everything lives in an anonymous namespace: each of those
 // translation units keeps its own copy, built for its own instruction set, and shares no code.
 //
 // Each function mirrors a scalar one (named in its comment) operation by operation, in the same
@@ -100,6 +100,25 @@ template <bool kMax>
 #endif
 }
 [[gnu::always_inline]] inline Bits below(int lane) { return (1u << lane) - 1; }
+
+// What a block has decided of its lanes. kAll (a verdict for every configuration): a hit takes
+// its own lane out. Else only the lowest hit is wanted, so a hit takes out the lanes above it as
+// well, and `hit` holds at most one lane (the lowest found so far).
+template <bool kAll>
+struct Outcome {
+    Bits alive;    // lanes neither hit nor cleared yet
+    Bits hit = 0;  // lanes found in collision
+    [[gnu::always_inline]] void record(Bits h) {  // h != 0, within alive
+        if constexpr (kAll) {
+            hit |= h;
+            alive &= ~h;
+        } else {
+            const int l = __builtin_ctz(h);
+            hit = 1u << l;
+            alive &= below(l);
+        }
+    }
+};
 
 struct V3 {
     vd x, y, z;
@@ -418,17 +437,23 @@ inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
 // The lanes in `lanes` where body b (placed in s) overlaps obstacle k, as the scalar overlap()
 // decides: the cheap shortcuts of its first test in the lanes, the rest per lane in the scalar
 // function itself. Only the lowest hit matters to the caller; lanes above a hit are not tested.
-// The lanes of `maybe` in increasing order through the scalar exact test until one hits: that
-// lane's bit, or 0. Out of line: most candidates are decided by the shortcuts in the lanes.
+// The lanes of `maybe` in increasing order through the scalar exact test: the lanes that hit
+// (kAll), or the lowest one (the lanes above it do not matter), or 0. Out of line: most
+// candidates are decided by the shortcuts in the lanes.
+template <bool kAll>
 [[gnu::noinline]] inline Bits exact_scalar(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, Bits maybe) {
+    Bits yes = 0;
     for (; maybe; maybe &= maybe - 1) {
         const int l = __builtin_ctz(maybe);
-        if (m.obstacle_exact(m.context, lane_shape(b, s, l), k)) return 1u << l;  // the lanes above it do not matter
+        if (m.obstacle_exact(m.context, lane_shape(b, s, l), k)) {
+            yes |= 1u << l;
+            if constexpr (!kAll) break;
+        }
     }
-    return 0;
+    return yes;
 }
 
-template <bool kPlanar>
+template <bool kPlanar, bool kAll = false>
 [[gnu::always_inline]] inline Bits exact_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k,
                                                   Bits lanes) {
     const Obstacle& o = m.obstacles[k];
@@ -520,9 +545,9 @@ template <bool kPlanar>
         yes = bits(le(point_segment_sq(o.pos, s), splat(r * r))) & lanes;
         maybe = 0;
     }
-    // Lanes above the lowest certain hit do not matter.
-    if (yes) maybe &= below(__builtin_ctz(yes));
-    if (maybe) [[unlikely]] yes |= exact_scalar(m, b, s, k, maybe);
+    // Unless every verdict is wanted, lanes above the lowest certain hit do not matter.
+    if (!kAll && yes) maybe &= below(__builtin_ctz(yes));
+    if (maybe) [[unlikely]] yes |= exact_scalar<kAll>(m, b, s, k, maybe);
     return yes;
 }
 
@@ -584,8 +609,9 @@ inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std:
 // (NativeChecker::Impl::planar), so the z overlap is certain.
 // exact_obstacle<false> out of line, as it was before the planar shortcuts were inlined: inline,
 // kuka_iiwa.qs ran ~2% slower at the same instruction count.
+template <bool kAll>
 [[gnu::noinline]] inline Bits exact_obstacle3(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, Bits lanes) {
-    return exact_obstacle<false>(m, b, s, k, lanes);
+    return exact_obstacle<false, kAll>(m, b, s, k, lanes);
 }
 
 // The lanes where body b's box (placed in s) meets box k of Model::boxes (overlaps, broadphase.hpp).
@@ -597,13 +623,13 @@ template <bool kPlanar>
     return bits(over);
 }
 
-template <bool kPlanar>
+template <bool kPlanar, bool kAll>
 [[gnu::always_inline]] inline void test_obstacle(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k,
                                                  Bits& lanes) {
     const Bits cand = box_meets<kPlanar>(m, s, k) & lanes;
     if (!cand) return;
-    const Bits yes = kPlanar ? exact_obstacle<true>(m, b, s, k, cand) : exact_obstacle3(m, b, s, k, cand);
-    if (yes) lanes &= below(__builtin_ctz(yes));
+    const Bits yes = kPlanar ? exact_obstacle<true, kAll>(m, b, s, k, cand) : exact_obstacle3<kAll>(m, b, s, k, cand);
+    if (yes) lanes &= kAll ? ~yes : below(__builtin_ctz(yes));
 }
 
 // NearCells::cell_of.
@@ -618,17 +644,18 @@ template <bool kPlanar>
            static_cast<std::uint32_t>(tx);
 }
 
-// Lowest lane (of `lanes`) where body b hits an obstacle, or W.
-template <bool kPlanar>
-[[gnu::always_inline]] inline int hit_obstacle(const Model& m, const Query& /*q*/, const Body& b, const vd_alias* s, Bits lanes) {
+// The lanes (of `lanes`) where body b hits an obstacle (kAll), or the lowest of them; 0 for none.
+template <bool kPlanar, bool kAll>
+[[gnu::always_inline]] inline Bits hit_obstacle(const Model& m, const Body& b, const vd_alias* s, Bits lanes) {
     const Bits start = lanes;
     if (m.obstacle_mode == 0 && !m.group_count) {
-        for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar>(m, b, s, k, lanes);
+        for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar, kAll>(m, b, s, k, lanes);
     } else if (m.obstacle_mode == 0) {
         for (std::uint32_t g = 0; g < m.group_count && lanes; ++g) {
             const std::uint32_t first = m.group_begin[g], end = m.group_begin[g + 1];
             if (end - first > 1 && !(box_meets<kPlanar>(m, s, m.obstacle_count + g) & lanes)) continue;
-            for (std::uint32_t j = first; j < end && lanes; ++j) test_obstacle<kPlanar>(m, b, s, m.group_member[j], lanes);
+            for (std::uint32_t j = first; j < end && lanes; ++j)
+                test_obstacle<kPlanar, kAll>(m, b, s, m.group_member[j], lanes);
         }
     } else if (m.obstacle_mode == 2) {
         // Lane by lane, lowest first: the first hit is the answer. The centre as
@@ -638,6 +665,7 @@ template <bool kPlanar>
         const vd cy = b.kind == kBox ? s[kPos + 1] : half * (s[kA + 1] + s[kB + 1]);
         const vd cz = b.kind == kBox ? s[kPos + 2] : half * (s[kA + 2] + s[kB + 2]);
         const bool box_one = b.kind != kBox && !m.world_planar;
+        Bits hits = 0;
         for (Bits r = lanes; r; r &= r - 1) {
             const int l = __builtin_ctz(r);
             const std::uint32_t c = near_cell(m.near, cx[l], cy[l], cz[l]);
@@ -650,11 +678,14 @@ template <bool kPlanar>
                       lz <= m.ohz[k]))
                     continue;
                 if (box_one && m.obstacles[k].kind == kBox ? exact_box_one(m, b, s, k, l)
-                                                           : exact_obstacle<kPlanar>(m, b, s, k, 1u << l) != 0)
-                    return l;
+                                                           : exact_obstacle<kPlanar>(m, b, s, k, 1u << l) != 0) {
+                    if constexpr (!kAll) return 1u << l;
+                    hits |= 1u << l;
+                    break;
+                }
             }
         }
-        return W;
+        return hits;
     } else {
         // The candidates of the lanes' union box (any box holding theirs gives a superset; the
         // lanes' own boxes are tested in test_obstacle), reduced across the register in log2(W)
@@ -693,9 +724,11 @@ template <bool kPlanar>
         for (int a = 0; a < mk.axes; ++a)
             cand &= mk.starts[a * kMaskBins + bin(hi[a], a)] & mk.ends[a * kMaskBins + bin(lo[a], a)];
         for (; cand && lanes; cand &= cand - 1)
-            test_obstacle<kPlanar>(m, b, s, static_cast<std::uint32_t>(__builtin_ctzll(cand)), lanes);
+            test_obstacle<kPlanar, kAll>(m, b, s, static_cast<std::uint32_t>(__builtin_ctzll(cand)), lanes);
     }
-    return lanes == start ? W : __builtin_ctz(start & ~lanes);
+    // kAll: the lanes gone are those hit; else every lane from the lowest hit up.
+    const Bits gone = start & ~lanes;
+    return kAll ? gone : gone & (0u - gone);
 }
 
 // A block's configurations: coordinate j of each lane. Lanes past the batch's end repeat its
@@ -742,20 +775,19 @@ struct Configs {
     }
 };
 
-// The self pairs of the query's level among the lanes of `alive` (bodies placed in the
-// scratch): drops the lanes above a hit and records it in first_hit. kPlanar: the bodies' z
-// bounds are not kept (place_body2) and always overlap ([-r, r] each), so they are not tested.
-template <bool kPlanar>
-[[gnu::always_inline]] inline void self_pairs(const Model& m, const Query& q, const vd_alias* scratch, Bits& alive,
-                                              int& first_hit) {
-    for (std::uint32_t k = q.pair_begin; k < q.pair_end && alive; ++k) {
+// The self pairs of the query's level among the lanes still alive (bodies placed in the
+// scratch), their hits recorded in `o`. kPlanar: the bodies' z bounds are not kept (place_body2)
+// and always overlap ([-r, r] each), so they are not tested.
+template <bool kPlanar, bool kAll>
+[[gnu::always_inline]] inline void self_pairs(const Model& m, const Query& q, const vd_alias* scratch, Outcome<kAll>& o) {
+    for (std::uint32_t k = q.pair_begin; k < q.pair_end && o.alive; ++k) {
         const std::uint32_t ia = m.pair_a[k], ib = m.pair_b[k];
         const vd_alias* sa = scratch + (ia - q.body_begin) * kPerBody;
         const vd_alias* sb = scratch + (ib - q.body_begin) * kPerBody;
         // overlaps(body_box[a], body_box[b]) (broadphase.hpp).
         vi over = le(sa[kLo], sb[kHi]) & le(sb[kLo], sa[kHi]) & le(sa[kLo + 1], sb[kHi + 1]) & le(sb[kLo + 1], sa[kHi + 1]);
         if constexpr (!kPlanar) over &= le(sa[kLo + 2], sb[kHi + 2]) & le(sb[kLo + 2], sa[kHi + 2]);
-        Bits cand = bits(over) & alive;
+        Bits cand = bits(over) & o.alive;
         if constexpr (!kPlanar)
             if (cand && m.bodies[ia].kind == kCapsule && m.bodies[ib].kind == kCapsule) {
                 // np::overlap's capsule pair, whole, in the lanes (kuka_iiwa.qs: the pairs' scalar
@@ -765,42 +797,37 @@ template <bool kPlanar>
                 const V3 b0{sb[kA], sb[kA + 1], sb[kA + 2]}, b1{sb[kB], sb[kB + 1], sb[kB + 2]};
                 const double rr = m.bodies[ia].radius + m.bodies[ib].radius;
                 const Bits hit = bits(le(segment_segment_sq(a0, a1, b0, b1), splat(rr * rr))) & cand;
-                if (hit) {
-                    first_hit = __builtin_ctz(hit);
-                    alive &= below(first_hit);
-                }
+                if (hit) o.record(hit);
                 continue;
             }
         for (Bits r = cand; r; r &= r - 1) {
             const int l = __builtin_ctz(r);
             if (m.pair_exact(m.context, lane_shape(m.bodies[ia], sa, l), lane_shape(m.bodies[ib], sb, l))) {
-                first_hit = l;
-                alive &= below(l);
-                break;
+                o.record(1u << l);
+                if constexpr (!kAll) break;
             }
         }
     }
 }
 
-// Body b (placed in s) against the obstacles in the lanes of `test`: a hit drops the lanes above
-// it and is recorded in first_hit. Whether no lane is left alive.
-template <bool kPlanar>
-[[gnu::always_inline]] inline bool obstacles_end(const Model& m, const Query& q, const Body& b, const vd_alias* s,
-                                                 Bits test, Bits& alive, int& first_hit) {
+// Body b (placed in s) against the obstacles in the lanes of `test`, the hits recorded in `o`.
+// Whether no lane is left alive.
+template <bool kPlanar, bool kAll>
+[[gnu::always_inline]] inline bool obstacles_end(const Model& m, const Body& b, const vd_alias* s, Bits test,
+                                                 Outcome<kAll>& o) {
     if (!test) return false;
-    const int h = hit_obstacle<kPlanar>(m, q, b, s, test);
-    if (h == W) return false;
-    first_hit = h;
-    alive &= below(h);
-    return !alive;
+    const Bits h = hit_obstacle<kPlanar, kAll>(m, b, s, test);
+    if (!h) return false;
+    o.record(h);
+    return !o.alive;
 }
 
-// The first colliding lane of the block at c0 on the planar path (Query::planar), or -1: the
-// scalar path's collide_impl<false, true> in the lanes.
-inline int block2(const Model& m, const Query& q, std::size_t c0) {
+// The colliding lanes of the block at c0 on the planar path (Query::planar): all of them (kAll)
+// or the lowest; the scalar path's collide_impl<false, true> in the lanes.
+template <bool kAll>
+inline Bits block2(const Model& m, const Query& q, std::size_t c0) {
     const Configs c(q, c0);
-    Bits alive = below(static_cast<int>(c.valid));
-    int first_hit = W;
+    Outcome<kAll> o{below(static_cast<int>(c.valid))};
     const bool has_pairs = q.pair_begin < q.pair_end;
     Bits clear0 = m.obstacle_count == 0 ? kAllLanes : 0;  // lanes whose every body is clear of every obstacle
     Frame2 f;
@@ -818,8 +845,8 @@ inline int block2(const Model& m, const Query& q, std::size_t c0) {
         if (!clear0 && m.ball) clear0 = ball_clear<true>(m, f.x, f.y, splat(0), q.reach[0]);
     }
     if (!has_pairs) {
-        alive &= ~clear0;
-        if (!alive) return -1;
+        o.alive &= ~clear0;
+        if (!o.alive) return 0;
     }
     const auto turn = [&] {
         vd sn, cs;
@@ -840,25 +867,25 @@ inline int block2(const Model& m, const Query& q, std::size_t c0) {
             next_origin2(st, f);
             // The reach test needs the new origin only: before the joint's sin_cos.
             if (ball_per_frame) {
-                alive &= ~ball_clear<true>(m, f.x, f.y, splat(0), q.reach[placed + 1]);
-                if (!alive) return first_hit < W ? first_hit : -1;
+                o.alive &= ~ball_clear<true>(m, f.x, f.y, splat(0), q.reach[placed + 1]);
+                if (!o.alive) return o.hit;
             }
             next_rotation2(st, f, joint);
         }
         if (turn_pending && (b.sparse_a < 2 || (b.kind == kCapsule && b.sparse_b < 2))) turn();
         vd_alias* s = scratch + (i - q.body_begin) * kPerBody;
         place_body2(b, f, s);
-        if (obstacles_end<true>(m, q, b, s, alive & ~clear0, alive, first_hit)) return first_hit;
+        if (obstacles_end<true>(m, b, s, o.alive & ~clear0, o)) return o.hit;
     }
-    self_pairs<true>(m, q, scratch, alive, first_hit);
-    return first_hit < W ? first_hit : -1;
+    self_pairs<true>(m, q, scratch, o);
+    return o.hit;
 }
 
 // The same for the 3D path: the scalar path's collide_impl<false, false> in the lanes.
-inline int block3(const Model& m, const Query& q, std::size_t c0) {
+template <bool kAll>
+inline Bits block3(const Model& m, const Query& q, std::size_t c0) {
     const Configs c(q, c0);
-    Bits alive = below(static_cast<int>(c.valid));
-    int first_hit = W;
+    Outcome<kAll> o{below(static_cast<int>(c.valid))};
     const bool has_pairs = q.pair_begin < q.pair_end;
     Bits clear0 = 0;  // lanes whose every body is known clear of every obstacle
     vd q0 = {}, q1 = {}, q2 = {};
@@ -872,8 +899,8 @@ inline int block3(const Model& m, const Query& q, std::size_t c0) {
         else clear0 = ball_clear<false>(m, q0, q1, q2, q.reach[0]);
     }
     if (!has_pairs) {
-        alive &= ~clear0;
-        if (!alive) return -1;
+        o.alive &= ~clear0;
+        if (!o.alive) return 0;
     }
     // A joint's coordinate is loaded when the chain reaches it.
     const auto joint = [&](const Step& st) { return c.load(q.joint_offset + static_cast<std::size_t>(st.coordinate)); };
@@ -919,25 +946,74 @@ inline int block3(const Model& m, const Query& q, std::size_t c0) {
         const Body& b = m.bodies[i];
         for (; placed < b.frame; ++placed) {
             next_frame(m.steps[placed], f3, joint);
-            if (ball_per_frame) alive &= ~ball_clear<false>(m, f3.p[0], f3.p[1], f3.p[2], q.reach[placed + 1]);
-            if (!alive) return first_hit < W ? first_hit : -1;
+            if (ball_per_frame) o.alive &= ~ball_clear<false>(m, f3.p[0], f3.p[1], f3.p[2], q.reach[placed + 1]);
+            if (!o.alive) return o.hit;
         }
         vd_alias* s = scratch + (i - q.body_begin) * kPerBody;
         place_body(b, f3, s);
-        if (obstacles_end<false>(m, q, b, s, alive & ~clear0, alive, first_hit)) return first_hit;
+        if (obstacles_end<false>(m, b, s, o.alive & ~clear0, o)) return o.hit;
     }
-    self_pairs<false>(m, q, scratch, alive, first_hit);
-    return first_hit < W ? first_hit : -1;
+    self_pairs<false>(m, q, scratch, o);
+    return o.hit;
+}
+
+// Every verdict for a moving base without self pairs among few obstacles (narrow_passage.qs):
+// the frame-0 reach ball (block2's and block3's first test, the same call) over a chunk of the
+// batch first, W configurations at a time; only the configurations it leaves open, copied W to a
+// block, go through the chain. Most of a scene's configurations are often cleared by that ball
+// alone, but a block only ends there when all of its lanes are.
+std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collision) {
+    Query open_q = q;
+    open_q.configs = q.pending;
+    std::size_t hits = 0;
+    for (std::size_t c0 = 0; c0 < q.count;) {
+        std::size_t open = 0;
+        for (; c0 < q.count && open + W <= kSieveChunk; c0 += W) {
+            const Configs c(q, c0);
+            vd x, y;
+            c.load_pair(0, x, y);
+            Bits clear;
+            if (q.planar) clear = ball_clear<true>(m, x, y, splat(0), q.reach[0]);
+            else if (q.base == kR2 || q.base == kSE2) clear = ball_clear<false>(m, x, y, splat(0), q.reach[0]);
+            else clear = ball_clear<false>(m, x, y, c.load(2), q.reach[0]);
+            for (std::size_t l = 0; l < c.valid; ++l) in_collision[c0 + l] = 0;
+            for (Bits r = ~clear & below(static_cast<int>(c.valid)); r; r &= r - 1) {
+                const std::size_t i = c0 + static_cast<std::size_t>(__builtin_ctz(r));
+                std::memcpy(q.pending + open * q.stride, q.configs + i * q.stride, q.stride * sizeof(double));
+                q.pending_index[open++] = static_cast<std::uint32_t>(i);
+            }
+        }
+        open_q.count = open;
+        for (std::size_t b0 = 0; b0 < open; b0 += W) {
+            const Bits h = q.planar ? block2<true>(m, open_q, b0) : block3<true>(m, open_q, b0);
+            for (Bits r = h; r; r &= r - 1) in_collision[q.pending_index[b0 + static_cast<std::size_t>(__builtin_ctz(r))]] = 1;
+            hits += static_cast<std::size_t>(__builtin_popcount(h));
+        }
+    }
+    return hits;
 }
 
 }  // namespace
 
 std::int64_t QS_LANES_ENTRY(const Model& m, const Query& q) {
     for (std::size_t c0 = 0; c0 < q.count; c0 += W) {
-        const int h = q.planar ? block2(m, q, c0) : block3(m, q, c0);
-        if (h >= 0) return static_cast<std::int64_t>(c0) + h;
+        const Bits h = q.planar ? block2<false>(m, q, c0) : block3<false>(m, q, c0);
+        if (h) return static_cast<std::int64_t>(c0) + __builtin_ctz(h);
     }
     return -1;
+}
+
+std::size_t QS_LANES_ALL_ENTRY(const Model& m, const Query& q, std::uint8_t* in_collision) {
+    if (q.base != kNone && m.ball && m.obstacle_count > 0 && q.pair_begin == q.pair_end && q.count <= UINT32_MAX)
+        return all_sieved(m, q, in_collision);
+    std::size_t hits = 0;
+    for (std::size_t c0 = 0; c0 < q.count; c0 += W) {
+        const Bits h = q.planar ? block2<true>(m, q, c0) : block3<true>(m, q, c0);
+        const std::size_t n = q.count - c0 < static_cast<std::size_t>(W) ? q.count - c0 : W;
+        for (std::size_t l = 0; l < n; ++l) in_collision[c0 + l] = static_cast<std::uint8_t>(h >> l & 1u);
+        hits += static_cast<std::size_t>(__builtin_popcount(h));  // lanes past the batch are never hit
+    }
+    return hits;
 }
 
 }  // namespace qs::lanes

@@ -7,6 +7,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
+#include <cassert>
 #include <vector>
 
 #include "engine/kinematics.hpp"
@@ -160,6 +161,22 @@ std::int64_t FclChecker::first_collision(std::size_t level, std::span<const doub
         if (impl_->collide(*model_, l, configs.data() + c * stride, nullptr)) return static_cast<std::int64_t>(c);
     }
     return -1;
+}
+
+std::size_t FclChecker::collisions(std::size_t level, std::span<const double> configs,
+                                  std::span<std::uint8_t> in_collision) {
+    const Level& l = model_->levels[level];
+    const std::size_t stride = l.stride;
+    const std::size_t count = stride ? configs.size() / stride : 1;
+    assert(in_collision.size() >= count);
+    std::size_t hits = 0;
+    for (std::size_t c = 0; c < count; ++c) {
+        ++checks_;
+        const bool hit = impl_->collide(*model_, l, configs.data() + c * stride, nullptr);
+        in_collision[c] = hit ? 1 : 0;
+        hits += hit ? 1 : 0;
+    }
+    return hits;
 }
 
 std::optional<Contact> FclChecker::find_contact(std::size_t level, const double* q) {

@@ -30,6 +30,8 @@ public:
     [[nodiscard]] bool is_free(std::size_t level, const double* q) {
         return first_collision(level, {q, model_->levels[level].stride}) < 0;
     }
+    // As NativeChecker::collisions: in_collision[i] for each configuration; how many collide.
+    std::size_t collisions(std::size_t level, std::span<const double> configs, std::span<std::uint8_t> in_collision);
     [[nodiscard]] std::optional<Contact> find_contact(std::size_t level, const double* q);
     [[nodiscard]] std::uint64_t checks() const { return checks_; }
 

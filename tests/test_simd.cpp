@@ -1,6 +1,6 @@
 // The collision checker's lane path (engine/collision_lanes.hpp) against its scalar path: with
 // the dispatch forced to each instruction set this CPU has, every batch must name the same first
-// colliding configuration as the scalar path, over 10^5 uniform configurations of the full robot
+// colliding configuration as the scalar path, and collisions() the same verdict for each one, over 10^5 uniform configurations of the full robot
 // of every robots/*.qs file, the lower levels, the toy scenes (boxes, spheres, capsules, box
 // bodies; the plane ones' grid broad phase keeps the scalar path, the spatial ones take the lanes
 // with NearCells) and edge-like batches of nearby
@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,38 @@ std::size_t mismatches(const Model& m, std::size_t level, const std::vector<doub
     return bad;
 }
 
+// The same configurations through collisions() (a verdict for each), in batches of random sizes
+// 1..40 (partial blocks, and single configurations on the scalar path) and then whole; returns
+// the verdicts or counts that differ from `truth`.
+std::size_t verdict_mismatches(const Model& m, std::size_t level, const std::vector<double>& configs,
+                               const std::vector<std::uint8_t>& truth, SimdIsa isa, std::uint64_t seed) {
+    NativeChecker c(m);
+    REQUIRE(c.set_simd(isa));
+    const std::size_t stride = m.levels[level].stride, n = truth.size();
+    std::mt19937_64 rng(seed);
+    std::vector<std::uint8_t> got(n, 2);
+    std::size_t bad = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+        std::fill(got.begin(), got.end(), std::uint8_t{2});
+        for (std::size_t at = 0; at < n;) {
+            const std::size_t len = pass == 0 ? std::min<std::size_t>(n - at, 1 + rng() % 40) : n - at;
+            const std::size_t hits = c.collisions(level, {configs.data() + at * stride, len * stride},
+                                                  std::span(got).subspan(at, len));
+            const auto want = static_cast<std::size_t>(std::count(truth.begin() + static_cast<std::ptrdiff_t>(at),
+                                                                  truth.begin() + static_cast<std::ptrdiff_t>(at + len), 1));
+            if (hits != want && ++bad <= 5)
+                MESSAGE(std::string(simd_name(isa)), " level ", level, " batch at ", at, " of ", len, ": ", hits,
+                        " colliding, scalar ", want);
+            at += len;
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            if (got[i] != truth[i] && ++bad <= 5)
+                MESSAGE(std::string(simd_name(isa)), " level ", level, " configuration ", i, ": collisions() says ",
+                        int{got[i]}, ", scalar ", int{truth[i]});
+    }
+    return bad;
+}
+
 // Uniform configurations, then edge-like runs: 16 states interpolated linearly between two.
 std::vector<double> samples(const Level& l, std::size_t n, std::uint64_t seed) {
     std::mt19937_64 rng(seed);
@@ -90,7 +123,9 @@ void agree(const std::string& name, const Model& m, std::size_t full_n, std::siz
             const std::string isa_name = simd_name(isa);
             CAPTURE(isa_name);
             CHECK(mismatches(m, level, q, truth, isa, 5 + level) == 0);
+            CHECK(verdict_mismatches(m, level, q, truth, isa, 7 + level) == 0);
         }
+        CHECK(verdict_mismatches(m, level, q, truth, SimdIsa::Scalar, 7 + level) == 0);
         if (full) MESSAGE(name, ": ", truth.size(), " configurations, ", hits, " colliding");
     }
 }

@@ -2,6 +2,9 @@
 // through the native checker and the FCL reference; prints a markdown table of nanoseconds per
 // configuration (thread CPU time) and the ratio, over the whole batch (uniform in the level's
 // bounds: what a planner's samples look like) and over its collision-free configurations alone.
+// The whole batch goes through twice: as a planner's edge checks use the checker (first_collision,
+// which stops at a hit; the sweep resumes after it) and as a batch of independent queries
+// (collisions: a verdict for each configuration, the batched query's own form).
 // Scenes: the toy robots among random obstacles (tests/support/toy_models.hpp,
 // collision_scenes) and every robots/*.qs file as written.
 //
@@ -16,6 +19,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dsl/frontend.hpp"
@@ -58,6 +62,25 @@ std::pair<double, std::size_t> sweep(Checker& checker, std::size_t level, std::s
     return {ns / static_cast<double>(std::max<std::size_t>(n, 1)), hits};
 }
 
+// The whole batch through collisions(): {ns per config, the verdicts}.
+template <class Checker>
+std::pair<double, std::vector<std::uint8_t>> verdicts(Checker& checker, std::size_t level, std::size_t stride,
+                                                      const std::vector<double>& configs) {
+    std::vector<std::uint8_t> v(configs.size() / stride, 0);  // touched before the clock starts
+    const double t0 = thread_seconds();
+    (void)checker.collisions(level, configs, v);
+    const double ns = (thread_seconds() - t0) * 1e9;
+    return {ns / static_cast<double>(std::max<std::size_t>(v.size(), 1)), std::move(v)};
+}
+
+// The verdicts as the sweep's hit list.
+std::vector<std::size_t> hit_list(const std::vector<std::uint8_t>& v) {
+    std::vector<std::size_t> at;
+    for (std::size_t i = 0; i < v.size(); ++i)
+        if (v[i]) at.push_back(i);
+    return at;
+}
+
 bool native_only = false, free_sweep = true;
 
 void run(const std::string& name, const Model& m, std::size_t n) {
@@ -77,7 +100,15 @@ void run(const std::string& name, const Model& m, std::size_t n) {
     std::pair<double, std::size_t> f{0.0, native_hits};
     if (!native_only) f = sweep(fcl, level, l.stride, configs, &fcl_at);
     const auto [fcl_ns, fcl_hits] = f;
-    const bool same = native_only || native_at == fcl_at;
+    bool same = native_only || native_at == fcl_at;
+    const auto [native_all_ns, native_all] = verdicts(native, level, l.stride, configs);
+    double fcl_all_ns = 0;
+    same = same && hit_list(native_all) == native_at;
+    if (!native_only) {
+        const auto [ns, v] = verdicts(fcl, level, l.stride, configs);
+        fcl_all_ns = ns;
+        same = same && v == native_all;
+    }
     // The collision-free configurations alone, back to back (one call, no hit to stop at):
     // they cost the most, since every body and pair has to be cleared.
     std::vector<double> free_configs;
@@ -102,11 +133,11 @@ void run(const std::string& name, const Model& m, std::size_t n) {
             free_ok = free_ok && hb == 0;
         }
     }
-    std::printf("| %s | %u | %zu | %u | %zu | %.1f%% | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |%s\n", name.c_str(),
-                l.dimension, m.obstacles.size(), l.body_end - l.body_begin, std::size_t{l.pair_end - l.pair_begin},
-                100.0 * static_cast<double>(native_hits) / static_cast<double>(n), native_ns, fcl_ns,
-                fcl_ns / native_ns, native_free, fcl_free, native_free > 0 ? fcl_free / native_free : 0.0,
-                same && free_ok ? "" : " (verdicts differ!)");
+    std::printf("| %s | %u | %zu | %u | %zu | %.1f%% | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |%s\n",
+                name.c_str(), l.dimension, m.obstacles.size(), l.body_end - l.body_begin,
+                std::size_t{l.pair_end - l.pair_begin}, 100.0 * static_cast<double>(native_hits) / static_cast<double>(n),
+                native_ns, fcl_ns, fcl_ns / native_ns, native_all_ns, fcl_all_ns, fcl_all_ns / native_all_ns, native_free,
+                fcl_free, native_free > 0 ? fcl_free / native_free : 0.0, same && free_ok ? "" : " (verdicts differ!)");
     std::fflush(stdout);
 }
 
@@ -130,9 +161,10 @@ int main(int argc, char** argv) {
     std::printf("%zu random configurations of each full robot, native (lanes: %s; QS_SIMD=scalar|sse2|avx2|avx512) "
                 "vs FCL (%s)\n\n", n, simd_name(default_simd()),
                 FclChecker::default_solver == FclSolver::Libccd ? "GST_LIBCCD" : "GST_INDEP");
-    std::printf("| scene | dof | obstacles | bodies | self pairs | colliding | native ns/config | FCL ns/config | FCL / native "
+    std::printf("| scene | dof | obstacles | bodies | self pairs | colliding | native ns/config, sweep | FCL ns/config, sweep "
+                "| FCL / native, sweep | native ns/config, every verdict | FCL ns/config, every verdict | FCL / native, every verdict "
                 "| native ns/free config | FCL ns/free config | FCL / native, free |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     const auto wanted = [&](const std::string& name) { return only.empty() || name.find(only) != std::string::npos; };
     for (const auto& s : toy::collision_scenes())
         if (wanted(s.name)) run(s.name, s.model, n);
