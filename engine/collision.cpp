@@ -121,19 +121,16 @@ struct NativeChecker::Impl {
     // Per level, a lanes::Query with everything but the batch filled in: the per-call set-up
     // was a sixth of narrow_passage's instructions (its calls average six configurations).
     std::vector<lanes::Query> lane_query;
-    // The every-verdict sieve's room (lanes::Query::pending): kSieveChunk configurations of the
-    // widest level.
-    std::vector<double> lane_pending;
-    std::vector<std::uint32_t> lane_pending_index;
+    std::vector<std::uint32_t> lane_pending_index;  // lanes::Query::pending_index
     // Per level, how often a batch's first configuration collides (fixed point, 4096 = always,
     // a moving average over ~16 batches). When it mostly does (the planar arms: 99.9% of
     // uniform samples collide, nearly all at the first configuration), that configuration goes
     // through the scalar path alone: the lane path would fill W lanes to use one. Only the
     // path changes, never a verdict.
     std::vector<std::int32_t> first_hit_rate;
-    SimdIsa isa = SimdIsa::Scalar;
+    SimdIsa isa = SimdIsa::Scalar, every_isa = SimdIsa::Scalar;  // first_collision's, collisions()'
     std::int64_t (*lane_first)(const lanes::Model&, const lanes::Query&) = nullptr;
-    std::size_t (*lane_all)(const lanes::Model&, const lanes::Query&, std::uint8_t*) = nullptr;
+    std::size_t (*lane_all)(const lanes::Model&, const lanes::Query&, std::uint8_t*) = nullptr;  // collisions()
 
     explicit Impl(const Model& m) {
         const Obstacles& o = m.obstacles;
@@ -484,9 +481,6 @@ struct NativeChecker::Impl {
         lm.obstacle_exact = &lane_obstacle_exact;
         lm.pair_exact = &lane_pair_exact;
         lm.segment_box_rest = &lane_segment_box_rest;
-        std::size_t widest = 1;
-        for (const Level& l : m.levels) widest = std::max<std::size_t>(widest, l.stride);
-        lane_pending.resize(lanes::kSieveChunk * widest);
         lane_pending_index.resize(lanes::kSieveChunk);
         for (const Level& l : m.levels) {
             bool level_ok = ok && l.body_begin <= l.body_end;
@@ -504,26 +498,39 @@ struct NativeChecker::Impl {
             lq.fixed_clear = -1;
             lq.stride = l.stride;
             lq.scratch = lane_scratch;
-            lq.pending = lane_pending.data();
             lq.pending_index = lane_pending_index.data();
             lane_query.push_back(lq);
             first_hit_rate.push_back(0);
         }
         set_isa(default_simd());
+        set_every_isa(default_simd_every());
     }
 
-    bool set_isa(SimdIsa want) {
+    // The lane path's entry points built for `want` (null for Scalar); false where there are none.
+    using FirstEntry = std::int64_t (*)(const lanes::Model&, const lanes::Query&);
+    using AllEntry = std::size_t (*)(const lanes::Model&, const lanes::Query&, std::uint8_t*);
+    static bool lane_entries(SimdIsa want, FirstEntry& first, AllEntry& all) {
         if (!simd_supported(want)) return false;
-        isa = want;
         switch (want) {
-            case SimdIsa::Scalar: lane_first = nullptr, lane_all = nullptr; break;
-            case SimdIsa::Sse2: lane_first = &lanes::first_sse2, lane_all = &lanes::all_sse2; break;
+            case SimdIsa::Scalar: first = nullptr, all = nullptr; return true;
+            case SimdIsa::Sse2: first = &lanes::first_sse2, all = &lanes::all_sse2; return true;
 #ifdef QS_WIDE_LANES
-            case SimdIsa::Avx2: lane_first = &lanes::first_avx2, lane_all = &lanes::all_avx2; break;
-            case SimdIsa::Avx512: lane_first = &lanes::first_avx512, lane_all = &lanes::all_avx512; break;
+            case SimdIsa::Avx2: first = &lanes::first_avx2, all = &lanes::all_avx2; return true;
+            case SimdIsa::Avx512: first = &lanes::first_avx512, all = &lanes::all_avx512; return true;
 #endif
             default: return false;
         }
+    }
+    bool set_isa(SimdIsa want) {
+        AllEntry unused = nullptr;
+        if (!lane_entries(want, lane_first, unused)) return false;
+        isa = want;
+        return true;
+    }
+    bool set_every_isa(SimdIsa want) {
+        FirstEntry unused = nullptr;
+        if (!lane_entries(want, unused, lane_all)) return false;
+        every_isa = want;
         return true;
     }
 
@@ -931,8 +938,9 @@ std::size_t NativeChecker::collisions(std::size_t level, std::span<const double>
     return hits;
 }
 
-bool NativeChecker::set_simd(SimdIsa isa) { return impl_->set_isa(isa); }
+bool NativeChecker::set_simd(SimdIsa isa) { return impl_->set_isa(isa) && impl_->set_every_isa(isa); }
 SimdIsa NativeChecker::simd() const { return impl_->isa; }
+SimdIsa NativeChecker::simd_every() const { return impl_->every_isa; }
 
 std::optional<Contact> NativeChecker::find_contact(std::size_t level, const double* q) {
     ++checks_;

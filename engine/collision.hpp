@@ -50,10 +50,13 @@ public:
     // The first contact found, for diagnostics (slow path, not for planning).
     [[nodiscard]] std::optional<Contact> find_contact(std::size_t level, const double* q);
 
-    // The lane path's instruction set (Scalar: every configuration on its own); false, and no
-    // change, when the CPU lacks it. Tests force each one in turn.
+    // The lane path's instruction set (Scalar: every configuration on its own), for
+    // first_collision and collisions() alike; false, and no change, when the CPU lacks it. Tests
+    // force each one in turn. By default first_collision runs default_simd() and collisions()
+    // default_simd_every().
     bool set_simd(SimdIsa isa);
     [[nodiscard]] SimdIsa simd() const;
+    [[nodiscard]] SimdIsa simd_every() const;
 
     // Configurations checked so far.
     [[nodiscard]] std::uint64_t checks() const { return checks_; }

@@ -127,9 +127,7 @@ struct Query {
     const double* configs;
     std::size_t count, stride;
     double* scratch;            // kScratchDoubles(bodies) doubles, 64-byte aligned
-    // For the every-verdict entry's sieve (all_*): room for kSieveChunk configurations of the
-    // level's stride, and their indices.
-    double* pending;
+    // For the every-verdict entry's sieve (all_*): room for kSieveChunk configuration indices.
     std::uint32_t* pending_index;
 };
 

@@ -8,6 +8,7 @@
 // for that configuration: the verdicts are equal by construction, not by tolerance.
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "engine/collision_lanes.hpp"
 
@@ -775,6 +776,38 @@ struct Configs {
     }
 };
 
+// The same for configurations picked out of the batch: those at q.pending_index[c0 ..], as the
+// every-verdict sieve leaves them (no copy).
+struct PickedConfigs {
+    const double* row[W];
+    std::size_t valid;
+
+    PickedConfigs(const Query& q, std::size_t c0)
+        : valid(q.count - c0 < static_cast<std::size_t>(W) ? q.count - c0 : W) {
+        for (std::size_t l = 0; l < static_cast<std::size_t>(W); ++l)
+            row[l] = q.configs + q.pending_index[c0 + (l < valid ? l : valid - 1)] * q.stride;
+    }
+    [[gnu::always_inline]] vd load(std::size_t j) const {
+        vd v = {};
+        for (int l = 0; l < W; ++l) v[l] = row[l][j];
+        return v;
+    }
+    [[gnu::always_inline]] void load_pair(std::size_t j, vd& a, vd& b) const {
+#if defined(__AVX__) && QS_LANES == 4
+        const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(row[0] + j)), _mm_loadu_pd(row[2] + j), 1);
+        const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(row[1] + j)), _mm_loadu_pd(row[3] + j), 1);
+        a = (vd)_mm256_unpacklo_pd(r02, r13);
+        b = (vd)_mm256_unpackhi_pd(r02, r13);
+#elif defined(__SSE2__) && QS_LANES == 2
+        const __m128d r0 = _mm_loadu_pd(row[0] + j), r1 = _mm_loadu_pd(row[1] + j);
+        a = (vd)_mm_unpacklo_pd(r0, r1);
+        b = (vd)_mm_unpackhi_pd(r0, r1);
+#else
+        a = load(j), b = load(j + 1);
+#endif
+    }
+};
+
 // The self pairs of the query's level among the lanes still alive (bodies placed in the
 // scratch), their hits recorded in `o`. kPlanar: the bodies' z bounds are not kept (place_body2)
 // and always overlap ([-r, r] each), so they are not tested.
@@ -822,11 +855,18 @@ template <bool kPlanar, bool kAll>
     return !o.alive;
 }
 
-// The colliding lanes of the block at c0 on the planar path (Query::planar): all of them (kAll)
-// or the lowest; the scalar path's collide_impl<false, true> in the lanes.
-template <bool kAll>
-inline Bits block2(const Model& m, const Query& q, std::size_t c0) {
-    const Configs c(q, c0);
+// What a block runs: kPastBall for the every-verdict sieve (all_sieved), on a level without self
+// pairs, where a lane the frame-0 reach ball clears is free.
+enum Stage : int {
+    kWhole = 0,     // the whole chain
+    kPastBall = 1,  // all but the frame-0 reach ball, for lanes it left undecided
+};
+
+// The block at c0 on the planar path (Query::planar): its colliding lanes, all of them (kAll) or
+// the lowest, in `hit`; the scalar path's collide_impl<false, true> in the lanes.
+template <bool kAll, int kStage = kWhole>
+inline Outcome<kAll> block2(const Model& m, const Query& q, std::size_t c0) {
+    const std::conditional_t<kStage == kPastBall, PickedConfigs, Configs> c(q, c0);
     Outcome<kAll> o{below(static_cast<int>(c.valid))};
     const bool has_pairs = q.pair_begin < q.pair_end;
     Bits clear0 = m.obstacle_count == 0 ? kAllLanes : 0;  // lanes whose every body is clear of every obstacle
@@ -842,11 +882,11 @@ inline Bits block2(const Model& m, const Query& q, std::size_t c0) {
         c.load_pair(0, f.x, f.y);
         if (q.base == kR2) f.m0 = splat(1), f.m1 = splat(0), f.m3 = splat(0), f.m4 = splat(1);
         else turn_pending = true;
-        if (!clear0 && m.ball) clear0 = ball_clear<true>(m, f.x, f.y, splat(0), q.reach[0]);
+        if (!clear0 && m.ball && kStage != kPastBall) clear0 = ball_clear<true>(m, f.x, f.y, splat(0), q.reach[0]);
     }
     if (!has_pairs) {
         o.alive &= ~clear0;
-        if (!o.alive) return 0;
+        if (!o.alive) return o;
     }
     const auto turn = [&] {
         vd sn, cs;
@@ -868,23 +908,23 @@ inline Bits block2(const Model& m, const Query& q, std::size_t c0) {
             // The reach test needs the new origin only: before the joint's sin_cos.
             if (ball_per_frame) {
                 o.alive &= ~ball_clear<true>(m, f.x, f.y, splat(0), q.reach[placed + 1]);
-                if (!o.alive) return o.hit;
+                if (!o.alive) return o;
             }
             next_rotation2(st, f, joint);
         }
         if (turn_pending && (b.sparse_a < 2 || (b.kind == kCapsule && b.sparse_b < 2))) turn();
         vd_alias* s = scratch + (i - q.body_begin) * kPerBody;
         place_body2(b, f, s);
-        if (obstacles_end<true>(m, b, s, o.alive & ~clear0, o)) return o.hit;
+        if (obstacles_end<true>(m, b, s, o.alive & ~clear0, o)) return o;
     }
     self_pairs<true>(m, q, scratch, o);
-    return o.hit;
+    return o;
 }
 
 // The same for the 3D path: the scalar path's collide_impl<false, false> in the lanes.
-template <bool kAll>
-inline Bits block3(const Model& m, const Query& q, std::size_t c0) {
-    const Configs c(q, c0);
+template <bool kAll, int kStage = kWhole>
+inline Outcome<kAll> block3(const Model& m, const Query& q, std::size_t c0) {
+    const std::conditional_t<kStage == kPastBall, PickedConfigs, Configs> c(q, c0);
     Outcome<kAll> o{below(static_cast<int>(c.valid))};
     const bool has_pairs = q.pair_begin < q.pair_end;
     Bits clear0 = 0;  // lanes whose every body is known clear of every obstacle
@@ -893,14 +933,14 @@ inline Bits block3(const Model& m, const Query& q, std::size_t c0) {
     if (q.base == kSE2 || q.base == kR3 || q.base == kSE3) q2 = c.load(2);
     if (m.obstacle_count == 0) {
         clear0 = kAllLanes;
-    } else if (m.ball) {
+    } else if (m.ball && kStage != kPastBall) {
         if (q.base == kNone) clear0 = q.fixed_clear == 1 ? kAllLanes : 0;
         else if (q.base == kR2 || q.base == kSE2) clear0 = ball_clear<false>(m, q0, q1, splat(0), q.reach[0]);
         else clear0 = ball_clear<false>(m, q0, q1, q2, q.reach[0]);
     }
     if (!has_pairs) {
         o.alive &= ~clear0;
-        if (!o.alive) return 0;
+        if (!o.alive) return o;
     }
     // A joint's coordinate is loaded when the chain reaches it.
     const auto joint = [&](const Step& st) { return c.load(q.joint_offset + static_cast<std::size_t>(st.coordinate)); };
@@ -947,28 +987,34 @@ inline Bits block3(const Model& m, const Query& q, std::size_t c0) {
         for (; placed < b.frame; ++placed) {
             next_frame(m.steps[placed], f3, joint);
             if (ball_per_frame) o.alive &= ~ball_clear<false>(m, f3.p[0], f3.p[1], f3.p[2], q.reach[placed + 1]);
-            if (!o.alive) return o.hit;
+            if (!o.alive) return o;
         }
         vd_alias* s = scratch + (i - q.body_begin) * kPerBody;
         place_body(b, f3, s);
-        if (obstacles_end<false>(m, b, s, o.alive & ~clear0, o)) return o.hit;
+        if (obstacles_end<false>(m, b, s, o.alive & ~clear0, o)) return o;
     }
     self_pairs<false>(m, q, scratch, o);
-    return o.hit;
+    return o;
 }
 
-// Every verdict for a moving base without self pairs among few obstacles (narrow_passage.qs):
-// the frame-0 reach ball (block2's and block3's first test, the same call) over a chunk of the
-// batch first, W configurations at a time; only the configurations it leaves open, copied W to a
-// block, go through the chain. Most of a scene's configurations are often cleared by that ball
-// alone, but a block only ends there when all of its lanes are.
+// Every verdict for a moving base without self pairs among few obstacles (narrow_passage.qs): a
+// chunk of the batch goes through the frame-0 reach ball first, W configurations at a time; only
+// the configurations it leaves undecided, W to a block, go through the chain (kPastBall). Most of a scene's configurations are often clear of that ball, but a block only
+// ends there when all of its lanes are. (Testing the base frame's bodies in the first stage as
+// well cost more than it saved on narrow_passage.qs: BENCHMARKS.md.)
 std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collision) {
     Query open_q = q;
-    open_q.configs = q.pending;
+    std::memset(in_collision, 0, q.count);
     std::size_t hits = 0;
+    const auto record = [&](Bits hit, std::size_t b0) {
+        for (Bits r = hit; r; r &= r - 1) in_collision[q.pending_index[b0 + static_cast<std::size_t>(__builtin_ctz(r))]] = 1;
+        hits += static_cast<std::size_t>(__builtin_popcount(hit));
+    };
     for (std::size_t c0 = 0; c0 < q.count;) {
         std::size_t open = 0;
         for (; c0 < q.count && open + W <= kSieveChunk; c0 += W) {
+            // block2's and block3's frame-0 ball test, the same call, here rather than through a
+            // kBallOnly block: that cost ~25% more on narrow_passage.qs (a call and its set-up).
             const Configs c(q, c0);
             vd x, y;
             c.load_pair(0, x, y);
@@ -976,19 +1022,12 @@ std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collisio
             if (q.planar) clear = ball_clear<true>(m, x, y, splat(0), q.reach[0]);
             else if (q.base == kR2 || q.base == kSE2) clear = ball_clear<false>(m, x, y, splat(0), q.reach[0]);
             else clear = ball_clear<false>(m, x, y, c.load(2), q.reach[0]);
-            for (std::size_t l = 0; l < c.valid; ++l) in_collision[c0 + l] = 0;
-            for (Bits r = ~clear & below(static_cast<int>(c.valid)); r; r &= r - 1) {
-                const std::size_t i = c0 + static_cast<std::size_t>(__builtin_ctz(r));
-                std::memcpy(q.pending + open * q.stride, q.configs + i * q.stride, q.stride * sizeof(double));
-                q.pending_index[open++] = static_cast<std::uint32_t>(i);
-            }
+            for (Bits r = ~clear & below(static_cast<int>(c.valid)); r; r &= r - 1)
+                q.pending_index[open++] = static_cast<std::uint32_t>(c0 + static_cast<std::size_t>(__builtin_ctz(r)));
         }
         open_q.count = open;
-        for (std::size_t b0 = 0; b0 < open; b0 += W) {
-            const Bits h = q.planar ? block2<true>(m, open_q, b0) : block3<true>(m, open_q, b0);
-            for (Bits r = h; r; r &= r - 1) in_collision[q.pending_index[b0 + static_cast<std::size_t>(__builtin_ctz(r))]] = 1;
-            hits += static_cast<std::size_t>(__builtin_popcount(h));
-        }
+        for (std::size_t b0 = 0; b0 < open; b0 += W)
+            record((q.planar ? block2<true, kPastBall>(m, open_q, b0) : block3<true, kPastBall>(m, open_q, b0)).hit, b0);
     }
     return hits;
 }
@@ -997,7 +1036,7 @@ std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collisio
 
 std::int64_t QS_LANES_ENTRY(const Model& m, const Query& q) {
     for (std::size_t c0 = 0; c0 < q.count; c0 += W) {
-        const Bits h = q.planar ? block2<false>(m, q, c0) : block3<false>(m, q, c0);
+        const Bits h = (q.planar ? block2<false>(m, q, c0) : block3<false>(m, q, c0)).hit;
         if (h) return static_cast<std::int64_t>(c0) + __builtin_ctz(h);
     }
     return -1;
@@ -1008,7 +1047,7 @@ std::size_t QS_LANES_ALL_ENTRY(const Model& m, const Query& q, std::uint8_t* in_
         return all_sieved(m, q, in_collision);
     std::size_t hits = 0;
     for (std::size_t c0 = 0; c0 < q.count; c0 += W) {
-        const Bits h = q.planar ? block2<true>(m, q, c0) : block3<true>(m, q, c0);
+        const Bits h = (q.planar ? block2<true>(m, q, c0) : block3<true>(m, q, c0)).hit;
         const std::size_t n = q.count - c0 < static_cast<std::size_t>(W) ? q.count - c0 : W;
         for (std::size_t l = 0; l < n; ++l) in_collision[c0 + l] = static_cast<std::uint8_t>(h >> l & 1u);
         hits += static_cast<std::size_t>(__builtin_popcount(h));  // lanes past the batch are never hit

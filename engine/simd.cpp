@@ -28,19 +28,42 @@ const char* simd_name(SimdIsa isa) {
     return "?";
 }
 
+namespace {
+// The instruction set QS_SIMD names, when the CPU has it.
+bool from_environment(SimdIsa& isa) {
+    if (const char* want = std::getenv("QS_SIMD"))
+        for (SimdIsa i : {SimdIsa::Scalar, SimdIsa::Sse2, SimdIsa::Avx2, SimdIsa::Avx512})
+            if (std::strcmp(want, simd_name(i)) == 0 && simd_supported(i)) {
+                isa = i;
+                return true;
+            }
+    return false;
+}
+}  // namespace
+
 SimdIsa default_simd() {
     static const SimdIsa chosen = [] {
         // AVX2 even where AVX-512 runs: on the AMD EPYC (Zen 4) this was measured on, 8 lanes
-        // were slower than 4 on every bundled robot (a 512-bit operation costs two 256-bit ones
-        // there, and a batch that stops at a hit wastes more of 8 lanes than of 4).
-        // QS_SIMD=avx512 selects them.
+        // were slower than 4 on most bundled robots for first_collision (a 512-bit operation
+        // costs two 256-bit ones there, and a batch that stops at a hit wastes more of 8 lanes
+        // than of 4). QS_SIMD=avx512 selects them.
         // Without AVX2 the scalar path: SSE2's 2 lanes ran more instructions per configuration
         // than it on every bundled robot (QS_SIMD=sse2 still selects them).
-        const SimdIsa best = simd_supported(SimdIsa::Avx2) ? SimdIsa::Avx2 : SimdIsa::Scalar;
-        if (const char* want = std::getenv("QS_SIMD"))
-            for (SimdIsa i : {SimdIsa::Scalar, SimdIsa::Sse2, SimdIsa::Avx2, SimdIsa::Avx512})
-                if (std::strcmp(want, simd_name(i)) == 0 && simd_supported(i)) return i;
-        return best;
+        SimdIsa isa = simd_supported(SimdIsa::Avx2) ? SimdIsa::Avx2 : SimdIsa::Scalar;
+        from_environment(isa);
+        return isa;
+    }();
+    return chosen;
+}
+
+SimdIsa default_simd_every() {
+    static const SimdIsa chosen = [] {
+        // No hit ends a batch that wants every verdict, so 8 lanes waste nothing there; on the
+        // Zen 4 they beat 4 on kuka_iiwa.qs by ~1.4x and on the planar snake by ~1.1x, and
+        // tied on the spatial snake (BENCHMARKS.md, Collision throughput).
+        SimdIsa isa = simd_supported(SimdIsa::Avx512) ? SimdIsa::Avx512 : default_simd();
+        from_environment(isa);
+        return isa;
     }();
     return chosen;
 }

@@ -138,6 +138,7 @@ TEST_CASE("the instruction sets this CPU runs") {
     for (SimdIsa isa : kLaneIsas) MESSAGE(std::string(simd_name(isa)), simd_supported(isa) ? ": tested" : ": not on this CPU");
     NativeChecker c(toy::planar_arm(3, 1.0, 0.05, 3.0, {}));
     CHECK(c.simd() == default_simd());
+    CHECK(c.simd_every() == default_simd_every());
 }
 
 TEST_CASE("lanes and scalar agree on every robots/*.qs file") {

@@ -158,9 +158,9 @@ int main(int argc, char** argv) {
         }
     }
     if (n == 0) n = 1;
-    std::printf("%zu random configurations of each full robot, native (lanes: %s; QS_SIMD=scalar|sse2|avx2|avx512) "
-                "vs FCL (%s)\n\n", n, simd_name(default_simd()),
-                FclChecker::default_solver == FclSolver::Libccd ? "GST_LIBCCD" : "GST_INDEP");
+    std::printf("%zu random configurations of each full robot, native (lanes: %s for the sweep, %s for every verdict; "
+                "QS_SIMD=scalar|sse2|avx2|avx512 sets both) vs FCL (%s)\n\n", n, simd_name(default_simd()),
+                simd_name(default_simd_every()), FclChecker::default_solver == FclSolver::Libccd ? "GST_LIBCCD" : "GST_INDEP");
     std::printf("| scene | dof | obstacles | bodies | self pairs | colliding | native ns/config, sweep | FCL ns/config, sweep "
                 "| FCL / native, sweep | native ns/config, every verdict | FCL ns/config, every verdict | FCL / native, every verdict "
                 "| native ns/free config | FCL ns/free config | FCL / native, free |\n");
