@@ -821,18 +821,18 @@ template <bool kPlanar, bool kAll>
         vi over = le(sa[kLo], sb[kHi]) & le(sb[kLo], sa[kHi]) & le(sa[kLo + 1], sb[kHi + 1]) & le(sb[kLo + 1], sa[kHi + 1]);
         if constexpr (!kPlanar) over &= le(sa[kLo + 2], sb[kHi + 2]) & le(sb[kLo + 2], sa[kHi + 2]);
         Bits cand = bits(over) & o.alive;
-        if constexpr (!kPlanar)
-            if (cand && m.bodies[ia].kind == kCapsule && m.bodies[ib].kind == kCapsule) {
-                // np::overlap's capsule pair, whole, in the lanes (kuka_iiwa.qs: the pairs' scalar
-                // tests were a seventh of its instructions). (Not on the planar path, whose
-                // bodies carry no z.)
-                const V3 a0{sa[kA], sa[kA + 1], sa[kA + 2]}, a1{sa[kB], sa[kB + 1], sa[kB + 2]};
-                const V3 b0{sb[kA], sb[kA + 1], sb[kA + 2]}, b1{sb[kB], sb[kB + 1], sb[kB + 2]};
-                const double rr = m.bodies[ia].radius + m.bodies[ib].radius;
-                const Bits hit = bits(le(segment_segment_sq(a0, a1, b0, b1), splat(rr * rr))) & cand;
-                if (hit) o.record(hit);
-                continue;
-            }
+        if (cand && m.bodies[ia].kind == kCapsule && m.bodies[ib].kind == kCapsule) {
+            // np::overlap's capsule pair, whole, in the lanes (kuka_iiwa.qs: the pairs' scalar
+            // tests were a seventh of its instructions). On the planar path the ends' z is
+            // 0 in the scratch (place_body2) as in the scalar path's shapes, so the same
+            // operations give the same bits there too.
+            const V3 a0{sa[kA], sa[kA + 1], sa[kA + 2]}, a1{sa[kB], sa[kB + 1], sa[kB + 2]};
+            const V3 b0{sb[kA], sb[kA + 1], sb[kA + 2]}, b1{sb[kB], sb[kB + 1], sb[kB + 2]};
+            const double rr = m.bodies[ia].radius + m.bodies[ib].radius;
+            const Bits hit = bits(le(segment_segment_sq(a0, a1, b0, b1), splat(rr * rr))) & cand;
+            if (hit) o.record(hit);
+            continue;
+        }
         for (Bits r = cand; r; r &= r - 1) {
             const int l = __builtin_ctz(r);
             if (m.pair_exact(m.context, lane_shape(m.bodies[ia], sa, l), lane_shape(m.bodies[ib], sb, l))) {
