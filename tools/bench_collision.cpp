@@ -8,9 +8,10 @@
 // Scenes: the toy robots among random obstacles (tests/support/toy_models.hpp,
 // collision_scenes) and every robots/*.qs file as written.
 //
-//   bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free]
+//   bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free] [--repeat R]
 // --native-only skips FCL (for callgrind instruction counts of the native checker alone);
-// --no-free skips the second pass over the collision-free configurations.
+// --no-free skips the passes over the collision-free configurations; --repeat R (default 3) runs
+// each timed pass R times and prints the medians.
 #include <algorithm>
 #include <ctime>
 #include <cstdio>
@@ -81,7 +82,16 @@ std::vector<std::size_t> hit_list(const std::vector<std::uint8_t>& v) {
     return at;
 }
 
+// The median of `v` (0 when empty).
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t h = v.size() / 2;
+    return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
 bool native_only = false, free_sweep = true;
+int repeat = 3;
 
 void run(const std::string& name, const Model& m, std::size_t n) {
     const std::size_t level = m.levels.size() - 1;
@@ -95,19 +105,34 @@ void run(const std::string& name, const Model& m, std::size_t n) {
     const std::vector<double> head(configs.begin(), configs.begin() + static_cast<std::ptrdiff_t>(std::min(n, std::size_t{1000}) * l.stride));
     (void)sweep(native, level, l.stride, head);
     if (!native_only) (void)sweep(fcl, level, l.stride, head);
+    // Each timed pass runs `repeat` times, native and FCL in turn, and each figure is the median:
+    // on a shared machine single passes moved by up to 30% (FCL more than native).
+    std::vector<double> native_sweep, fcl_sweep, native_every, fcl_every, native_free_ns, fcl_free_ns;
     std::vector<std::size_t> native_at, fcl_at;
-    const auto [native_ns, native_hits] = sweep(native, level, l.stride, configs, &native_at);
-    std::pair<double, std::size_t> f{0.0, native_hits};
-    if (!native_only) f = sweep(fcl, level, l.stride, configs, &fcl_at);
-    const auto [fcl_ns, fcl_hits] = f;
-    bool same = native_only || native_at == fcl_at;
-    const auto [native_all_ns, native_all] = verdicts(native, level, l.stride, configs);
-    double fcl_all_ns = 0;
-    same = same && hit_list(native_all) == native_at;
-    if (!native_only) {
-        const auto [ns, v] = verdicts(fcl, level, l.stride, configs);
-        fcl_all_ns = ns;
-        same = same && v == native_all;
+    std::size_t native_hits = 0;
+    bool same = true;
+    for (int r = 0; r < repeat; ++r) {
+        std::vector<std::size_t> at;
+        const auto [ns, hits] = sweep(native, level, l.stride, configs, &at);
+        native_sweep.push_back(ns);
+        native_hits = hits;
+        same = same && (r == 0 || at == native_at);
+        native_at = std::move(at);
+        if (!native_only) {
+            const auto [f_ns, f_hits] = sweep(fcl, level, l.stride, configs, &fcl_at);
+            fcl_sweep.push_back(f_ns);
+            same = same && fcl_at == native_at;
+        }
+    }
+    for (int r = 0; r < repeat; ++r) {
+        const auto [ns, v] = verdicts(native, level, l.stride, configs);
+        native_every.push_back(ns);
+        same = same && hit_list(v) == native_at;
+        if (!native_only) {
+            const auto [f_ns, f_v] = verdicts(fcl, level, l.stride, configs);
+            fcl_every.push_back(f_ns);
+            same = same && f_v == v;
+        }
     }
     // The collision-free configurations alone, back to back (one call, no hit to stop at):
     // they cost the most, since every body and pair has to be cleared.
@@ -121,18 +146,22 @@ void run(const std::string& name, const Model& m, std::size_t n) {
         free_configs.insert(free_configs.end(), configs.begin() + static_cast<std::ptrdiff_t>(i * l.stride),
                             configs.begin() + static_cast<std::ptrdiff_t>((i + 1) * l.stride));
     }
-    double native_free = 0, fcl_free = 0;
     bool free_ok = true;
     if (free_sweep && !free_configs.empty() && l.stride > 0) {
-        const auto [a, ha] = sweep(native, level, l.stride, free_configs);
-        native_free = a;
-        free_ok = ha == 0;
-        if (!native_only) {
-            const auto [b, hb] = sweep(fcl, level, l.stride, free_configs);
-            fcl_free = b;
-            free_ok = free_ok && hb == 0;
+        for (int r = 0; r < repeat; ++r) {
+            const auto [a, ha] = sweep(native, level, l.stride, free_configs);
+            native_free_ns.push_back(a);
+            free_ok = free_ok && ha == 0;
+            if (!native_only) {
+                const auto [b, hb] = sweep(fcl, level, l.stride, free_configs);
+                fcl_free_ns.push_back(b);
+                free_ok = free_ok && hb == 0;
+            }
         }
     }
+    const double native_ns = median(native_sweep), fcl_ns = median(fcl_sweep);
+    const double native_all_ns = median(native_every), fcl_all_ns = median(fcl_every);
+    const double native_free = median(native_free_ns), fcl_free = median(fcl_free_ns);
     std::printf("| %s | %u | %zu | %u | %zu | %.1f%% | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx | %.0f | %.0f | %.1fx |%s\n",
                 name.c_str(), l.dimension, m.obstacles.size(), l.body_end - l.body_begin,
                 std::size_t{l.pair_end - l.pair_begin}, 100.0 * static_cast<double>(native_hits) / static_cast<double>(n),
@@ -152,14 +181,16 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
         else if (!std::strcmp(argv[i], "--native-only")) native_only = true;
         else if (!std::strcmp(argv[i], "--no-free")) free_sweep = false;
+        else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else {
-            std::fprintf(stderr, "usage: bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free]\n");
+            std::fprintf(stderr, "usage: bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free] "
+                                 "[--repeat R]\n");
             return 2;
         }
     }
     if (n == 0) n = 1;
-    std::printf("%zu random configurations of each full robot, native (lanes: %s for the sweep, %s for every verdict; "
-                "QS_SIMD=scalar|sse2|avx2|avx512 sets both) vs FCL (%s)\n\n", n, simd_name(default_simd()),
+    std::printf("%zu random configurations of each full robot, median of %d passes each, native (lanes: %s for the sweep, %s for every verdict; "
+                "QS_SIMD=scalar|sse2|avx2|avx512 sets both) vs FCL (%s)\n\n", n, repeat, simd_name(default_simd()),
                 simd_name(default_simd_every()), FclChecker::default_solver == FclSolver::Libccd ? "GST_LIBCCD" : "GST_INDEP");
     std::printf("| scene | dof | obstacles | bodies | self pairs | colliding | native ns/config, sweep | FCL ns/config, sweep "
                 "| FCL / native, sweep | native ns/config, every verdict | FCL ns/config, every verdict | FCL / native, every verdict "
