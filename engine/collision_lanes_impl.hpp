@@ -999,9 +999,10 @@ inline Outcome<kAll> block3(const Model& m, const Query& q, std::size_t c0) {
 
 // Every verdict for a moving base without self pairs among few obstacles (narrow_passage.qs): a
 // chunk of the batch goes through the frame-0 reach ball first, W configurations at a time; only
-// the configurations it leaves undecided, W to a block, go through the chain (kPastBall). Most of a scene's configurations are often clear of that ball, but a block only
-// ends there when all of its lanes are. (Testing the base frame's bodies in the first stage as
-// well cost more than it saved on narrow_passage.qs: BENCHMARKS.md.)
+// the configurations it leaves undecided, W to a block, go through the chain (kPastBall). Most
+// of a scene's configurations are often clear of that ball, but a block only ends there when
+// all of its lanes are. (Testing the base's disk in this first stage as well, inline or as a
+// block of its own, cost more than it saved on narrow_passage.qs: BENCHMARKS.md.)
 std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collision) {
     Query open_q = q;
     std::memset(in_collision, 0, q.count);
