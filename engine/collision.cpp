@@ -117,6 +117,7 @@ struct NativeChecker::Impl {
     std::vector<double> lane_store;
     double* lane_scratch = nullptr;  // 64-byte aligned into lane_store
     std::vector<double> lane_box_store;  // lanes::Model::boxes, 64-byte aligned inside
+    std::vector<double> lane_box4_store;  // lanes::Near::box4, 64-byte aligned inside
     std::vector<std::uint8_t> lane_level_ok;  // per level: the lane path can take it
     // Per level, a lanes::Query with everything but the batch filled in: the per-call set-up
     // was a sixth of narrow_passage's instructions (its calls average six configurations).
@@ -479,6 +480,13 @@ struct NativeChecker::Impl {
             n.outside = static_cast<std::uint32_t>(near_cells.cells());
             n.start = near_cells.starts();
             n.items = near_cells.items();
+            lane_box4_store.assign(obstacles.size() * 8 + 8, 0.0);
+            double* box4 = aligned64(lane_box4_store);
+            for (std::size_t k = 0; k < obstacles.size(); ++k) {
+                const double field[8] = {olx[k], oly[k], olz[k], 0, ohx[k], ohy[k], ohz[k], 0};
+                std::copy(field, field + 8, box4 + 8 * k);
+            }
+            n.box4 = box4;
         }
         lm.context = this;
         lm.obstacle_exact = &lane_obstacle_exact;

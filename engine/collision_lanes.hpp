@@ -64,6 +64,10 @@ struct Near {
     std::uint32_t n[3], outside;      // cells per axis; `outside` lists none, `outside` + 1 all
     const std::uint32_t* start;       // outside + 3 offsets into items
     const std::uint16_t* items;
+    // The obstacle boxes again, 8 doubles each, 32-byte aligned: lo x, y, z, 0, hi x, y, z, 0
+    // (one vector compare a bound, the zeros always in order: a box test is two compares and
+    // one branch, not six, on a result the predictor could not guess).
+    const double* box4;
 };
 
 // AxisMasks (broadphase.hpp) of one word in plain form: obstacle_mode 1.

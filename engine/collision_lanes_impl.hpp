@@ -632,17 +632,86 @@ template <bool kPlanar, bool kAll>
     if (yes) lanes &= kAll ? ~yes : below(__builtin_ctz(yes));
 }
 
-// NearCells::cell_of.
-[[gnu::always_inline]] inline std::uint32_t near_cell(const Near& n, double x, double y, double z) {
-    const double tx = (x - n.lo[0]) * n.inv[0], ty = (y - n.lo[1]) * n.inv[1], tz = (z - n.lo[2]) * n.inv[2];
-    if (!(tx >= 0 && tx < n.limit[0] && ty >= 0 && ty < n.limit[1] && tz >= 0 && tz < n.limit[2])) [[unlikely]] {
-        const bool far = x < n.far_lo[0] || x > n.far_hi[0] || y < n.far_lo[1] || y > n.far_hi[1] ||
-                         z < n.far_lo[2] || z > n.far_hi[2];
-        return far ? n.outside : n.outside + 1;
-    }
-    return (static_cast<std::uint32_t>(tz) * n.n[1] + static_cast<std::uint32_t>(ty)) * n.n[0] +
-           static_cast<std::uint32_t>(tx);
+// NearCells::cell_of in every lane: the lanes whose point lies in the cells, their cells in
+// `cell`. The truncated coordinates are integers below 4096 and their combination below 2^17,
+// exact in doubles: the scalar function's unsigned arithmetic.
+[[gnu::always_inline]] inline Bits near_cells(const Near& n, vd x, vd y, vd z, std::uint32_t* cell) {
+    const vd tx = (x - splat(n.lo[0])) * splat(n.inv[0]), ty = (y - splat(n.lo[1])) * splat(n.inv[1]),
+             tz = (z - splat(n.lo[2])) * splat(n.inv[2]);
+    const vd zero = splat(0.0);
+    const vi in = ge(tx, zero) & lt(tx, splat(n.limit[0])) & ge(ty, zero) & lt(ty, splat(n.limit[1])) & ge(tz, zero) &
+                  lt(tz, splat(n.limit[2]));
+    // Lanes outside give any value here (they are not read).
+#if defined(__AVX512F__) && QS_LANES == 8 && defined(__clang__)
+    const auto trunc = [](vd t) { return (vd)_mm512_roundscale_pd((__m512d)t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC); };
+#elif defined(__AVX512F__) && QS_LANES == 8  // GCC's builtin with a defined pass-through (see minmax_pd)
+    const auto trunc = [](vd t) {
+        return (vd)__builtin_ia32_rndscalepd_mask((__v8df)t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC, (__v8df)t, (__mmask8)-1,
+                                                  _MM_FROUND_CUR_DIRECTION);
+    };
+#elif defined(__AVX__) && QS_LANES == 4
+    const auto trunc = [](vd t) { return (vd)_mm256_round_pd((__m256d)t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC); };
+#elif defined(__SSE2__) && QS_LANES == 2
+    const auto trunc = [](vd t) { return (vd)_mm_cvtepi32_pd(_mm_cvttpd_epi32((__m128d)t)); };
+#else
+    const auto trunc = [](vd t) {
+        for (int l = 0; l < W; ++l) t[l] = t[l] >= 0 && t[l] < 4096 ? static_cast<double>(static_cast<std::uint32_t>(t[l])) : 0;
+        return t;
+    };
+#endif
+    const vd c = (trunc(tz) * splat(n.n[1]) + trunc(ty)) * splat(n.n[0]) + trunc(tx);
+#if defined(__AVX512F__) && QS_LANES == 8
+    // _mm256_cvttpd_epi32 on each half: GCC 12's _mm512_cvttpd_epi32 passes an undefined operand.
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cell), _mm256_cvttpd_epi32((__m256d)__builtin_shufflevector(c, c, 0, 1, 2, 3)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cell + 4), _mm256_cvttpd_epi32((__m256d)__builtin_shufflevector(c, c, 4, 5, 6, 7)));
+#elif defined(__AVX__) && QS_LANES == 4
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cell), _mm256_cvttpd_epi32((__m256d)c));
+#elif defined(__SSE2__) && QS_LANES == 2
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(cell), _mm_cvttpd_epi32((__m128d)c));
+#else
+    for (int l = 0; l < W; ++l) cell[l] = static_cast<std::uint32_t>(c[l]);
+#endif
+    return bits(in);
 }
+
+// Lane l's body box (kLo, kHi) in the layout of Near::box4.
+#if defined(__AVX__)
+struct LaneBox {
+    __m256d lo, hi;
+};
+[[gnu::always_inline]] inline LaneBox lane_box(const vd_alias* s, int l) {
+    return {_mm256_setr_pd(s[kLo][l], s[kLo + 1][l], s[kLo + 2][l], 0.0), _mm256_setr_pd(s[kHi][l], s[kHi + 1][l], s[kHi + 2][l], 0.0)};
+}
+// overlaps (broadphase.hpp): lo <= hi on every axis both ways (false for NaNs, as <= is).
+[[gnu::always_inline]] inline bool box4_meets(const LaneBox& b, const double* o) {
+    const __m256d m = _mm256_and_pd(_mm256_cmp_pd(_mm256_load_pd(o), b.hi, _CMP_LE_OQ),
+                                    _mm256_cmp_pd(b.lo, _mm256_load_pd(o + 4), _CMP_LE_OQ));
+    return _mm256_movemask_pd(m) == 15;
+}
+#elif defined(__SSE2__)
+struct LaneBox {
+    __m128d lo_xy, lo_z, hi_xy, hi_z;
+};
+[[gnu::always_inline]] inline LaneBox lane_box(const vd_alias* s, int l) {
+    return {_mm_setr_pd(s[kLo][l], s[kLo + 1][l]), _mm_setr_pd(s[kLo + 2][l], 0.0), _mm_setr_pd(s[kHi][l], s[kHi + 1][l]),
+            _mm_setr_pd(s[kHi + 2][l], 0.0)};
+}
+[[gnu::always_inline]] inline bool box4_meets(const LaneBox& b, const double* o) {
+    const __m128d xy = _mm_and_pd(_mm_cmple_pd(_mm_load_pd(o), b.hi_xy), _mm_cmple_pd(b.lo_xy, _mm_load_pd(o + 4)));
+    const __m128d z = _mm_and_pd(_mm_cmple_pd(_mm_load_pd(o + 2), b.hi_z), _mm_cmple_pd(b.lo_z, _mm_load_pd(o + 6)));
+    return _mm_movemask_pd(_mm_and_pd(xy, z)) == 3;
+}
+#else
+struct LaneBox {
+    double lo[3], hi[3];
+};
+inline LaneBox lane_box(const vd_alias* s, int l) {
+    return {{s[kLo][l], s[kLo + 1][l], s[kLo + 2][l]}, {s[kHi][l], s[kHi + 1][l], s[kHi + 2][l]}};
+}
+inline bool box4_meets(const LaneBox& b, const double* o) {
+    return o[0] <= b.hi[0] && b.lo[0] <= o[4] && o[1] <= b.hi[1] && b.lo[1] <= o[5] && o[2] <= b.hi[2] && b.lo[2] <= o[6];
+}
+#endif
 
 // The lanes (of `lanes`) where body b hits an obstacle (kAll), or the lowest of them; 0 for none.
 template <bool kPlanar, bool kAll>
@@ -659,24 +728,28 @@ template <bool kPlanar, bool kAll>
         }
     } else if (m.obstacle_mode == 2) {
         // Lane by lane, lowest first: the first hit is the answer. The centre as
-        // NativeChecker::Impl::centre computes it.
+        // NativeChecker::Impl::centre computes it, its cell as NearCells::cell_of, in the lanes.
         const vd half = splat(0.5);
         const vd cx = b.kind == kBox ? s[kPos] : half * (s[kA] + s[kB]);
         const vd cy = b.kind == kBox ? s[kPos + 1] : half * (s[kA + 1] + s[kB + 1]);
         const vd cz = b.kind == kBox ? s[kPos + 2] : half * (s[kA + 2] + s[kB + 2]);
+        const Near& n = m.near;
+        std::uint32_t cell[W];
+        const Bits in = near_cells(n, cx, cy, cz, cell) & lanes;
+        // Outside the cells: no obstacle beyond far_lo, far_hi, else every obstacle.
+        const vi far = lt(cx, splat(n.far_lo[0])) | gt(cx, splat(n.far_hi[0])) | lt(cy, splat(n.far_lo[1])) |
+                       gt(cy, splat(n.far_hi[1])) | lt(cz, splat(n.far_lo[2])) | gt(cz, splat(n.far_hi[2]));
+        const Bits every = lanes & ~in & ~bits(far);
         const bool box_one = b.kind != kBox && !m.world_planar;
         Bits hits = 0;
-        for (Bits r = lanes; r; r &= r - 1) {
+        for (Bits r = in | every; r; r &= r - 1) {
             const int l = __builtin_ctz(r);
-            const std::uint32_t c = near_cell(m.near, cx[l], cy[l], cz[l]);
-            const double lx = s[kLo][l], ly = s[kLo + 1][l], lz = s[kLo + 2][l];
-            const double hx = s[kHi][l], hy = s[kHi + 1][l], hz = s[kHi + 2][l];
-            for (std::uint32_t j = m.near.start[c], e = m.near.start[c + 1]; j < e; ++j) {
-                const std::uint32_t k = m.near.items[j];
+            const std::uint32_t c = in >> l & 1 ? cell[l] : n.outside + 1;
+            const LaneBox lb = lane_box(s, l);
+            for (std::uint32_t j = n.start[c], e = n.start[c + 1]; j < e; ++j) {
+                const std::uint32_t k = n.items[j];
                 // overlaps(body_box, obstacle box) (broadphase.hpp), then the exact test.
-                if (!(m.olx[k] <= hx && lx <= m.ohx[k] && m.oly[k] <= hy && ly <= m.ohy[k] && m.olz[k] <= hz &&
-                      lz <= m.ohz[k]))
-                    continue;
+                if (!box4_meets(lb, n.box4 + 8 * k)) continue;
                 if (box_one && m.obstacles[k].kind == kBox ? exact_box_one(m, b, s, k, l)
                                                            : exact_obstacle<kPlanar>(m, b, s, k, 1u << l) != 0) {
                     if constexpr (!kAll) return 1u << l;
