@@ -553,8 +553,8 @@ struct NativeChecker::Impl {
     static bool lane_pair_exact(void*, const lanes::Shape& a, const lanes::Shape& b) noexcept {
         return np::overlap(to_shape(a), to_shape(b));
     }
-    static bool lane_segment_box_rest(const double* la, const double* lb, const double* h, double l2) noexcept {
-        return np::local_segment_box_sq<true>({la[0], la[1], la[2]}, {lb[0], lb[1], lb[2]}, {h[0], h[1], h[2]}, l2) <= l2;
+    static bool lane_segment_box_rest(const double* la, const double* lb, const double* h, double limit) noexcept {
+        return np::local_segment_box_within({la[0], la[1], la[2]}, {lb[0], lb[1], lb[2]}, {h[0], h[1], h[2]}, limit);
     }
 
     // Whether a fixed base's frame-0 ball clears every obstacle (cached per base position).

@@ -117,8 +117,8 @@ struct Model {
     // the lane units are built without exceptions (engine/CMakeLists.txt).
     bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k) noexcept;
     bool (*pair_exact)(void* context, const Shape& a, const Shape& b) noexcept;
-    // np::local_segment_box_sq<true>(la, lb, h, l2) <= l2: the last step of segment_box_within_radii.
-    bool (*segment_box_rest)(const double la[3], const double lb[3], const double h[3], double l2) noexcept;
+    // np::local_segment_box_within(la, lb, h, limit): the last step of segment_box_within_radii.
+    bool (*segment_box_rest)(const double la[3], const double lb[3], const double h[3], double limit) noexcept;
 };
 
 struct Query {

@@ -601,7 +601,7 @@ inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std:
         return true;
     // la, lb are to_local's values (an aligned box's only up to the sign of a zero, which
     // neither the squares nor the comparisons there see).
-    return m.segment_box_rest(la, lb, o.half, l2);
+    return m.segment_box_rest(la, lb, o.half, limit);
 }
 
 // Obstacle k against the lanes of body b still in `lanes`; drops the lanes above a hit.

@@ -609,6 +609,37 @@ TEST_CASE("planar capsule-box fast path gives the verdicts of the 3D routine") {
     CHECK_FALSE(np::segment_box_within_planar({3.5, 5, 0}, {3.5, 5, 0}, t.pose, t.half, 4.999));
 }
 
+TEST_CASE("the cross-axis shortcut of the capsule-box test says apart only where the minimisation does") {
+    std::mt19937_64 rng(47);
+    std::uniform_real_distribution<double> u(-2, 2), h(0.01, 1), t(0, 1);
+    int decided = 0, grazing = 0;
+    for (int k = 0; k < 200000; ++k) {
+        const Vec3 half{h(rng), h(rng), h(rng)};
+        const Vec3 a{u(rng), u(rng), u(rng)};
+        const Vec3 b = k % 5 == 0 ? Vec3{a.x, u(rng), a.z} : Vec3{u(rng), u(rng), u(rng)};  // some parallel to an axis
+        const double d2 = np::local_segment_box_sq<false>(a, b, half, 0);
+        if (d2 == 0) continue;
+        const double d = std::sqrt(d2);
+        // At the computed distance (touching), a hair below and a random radius.
+        const double radii[3] = {d, d * (1 - 1e-7), d * t(rng) * 1.2};
+        for (const double r : radii) {
+            const bool apart = np::local_segment_box_cross_apart(a, b, half, r);
+            if (apart) CHECK(d2 > r * r);
+            if (r == d) CHECK_FALSE(apart);
+            decided += apart;
+            grazing += !apart && d2 > r * r;
+        }
+    }
+    CHECK(decided > 50000);
+    CHECK(grazing > 0);
+    // A segment past a box edge, diagonal to it: no face plane separates, the edge axis does.
+    const Vec3 one{1, 1, 1};
+    // (The segment's line is 0.3 / sqrt(2) ~ 0.212 from the edge x = y = 1.)
+    CHECK(np::local_segment_box_cross_apart({1.1, 1.2, 0}, {1.2, 1.1, 0}, one, 0.1));
+    CHECK(np::local_segment_box_sq<false>({1.1, 1.2, 0}, {1.2, 1.1, 0}, one, 0) > 0.1 * 0.1);
+    CHECK_FALSE(np::local_segment_box_cross_apart({1.1, 1.2, 0}, {1.2, 1.1, 0}, one, 0.25));
+}
+
 namespace {
 
 // A few random obstacles (the checker scans them linearly and uses its reach test) near the origin.
