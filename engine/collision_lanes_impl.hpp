@@ -84,6 +84,22 @@ template <bool kMax>
 // above with the operands swapped, one instruction instead of a compare and a blend.
 [[gnu::always_inline]] inline vd vmin(vd a, vd b) { return minmax_pd<false>(b, a); }
 [[gnu::always_inline]] inline vd vmax(vd a, vd b) { return minmax_pd<true>(b, a); }
+// std::sqrt in every lane: SQRTPD rounds as SQRTSD does (correctly); GCC's std::sqrt per lane
+// kept a scalar square root and an errno check each.
+[[gnu::always_inline]] inline vd vsqrt(vd a) {
+#if defined(__AVX512F__) && QS_LANES == 8 && defined(__clang__)
+    return (vd)_mm512_sqrt_pd((__m512d)a);
+#elif defined(__AVX512F__) && QS_LANES == 8
+    return (vd)__builtin_ia32_sqrtpd512_mask((__v8df)a, (__v8df)a, (__mmask8)-1, _MM_FROUND_CUR_DIRECTION);
+#elif defined(__AVX__) && QS_LANES == 4
+    return (vd)_mm256_sqrt_pd((__m256d)a);
+#elif defined(__SSE2__) && QS_LANES == 2
+    return (vd)_mm_sqrt_pd((__m128d)a);
+#else
+    for (int l = 0; l < W; ++l) a[l] = std::sqrt(a[l]);
+    return a;
+#endif
+}
 [[gnu::always_inline]] inline vd vfabs(vd a) { return (vd)((vi)a & splat_i(0x7fffffffffffffffLL)); }
 
 [[gnu::always_inline]] inline Bits bits(vi m) {
@@ -737,9 +753,12 @@ template <bool kPlanar, bool kAll>
         std::uint32_t cell[W];
         const Bits in = near_cells(n, cx, cy, cz, cell) & lanes;
         // Outside the cells: no obstacle beyond far_lo, far_hi, else every obstacle.
-        const vi far = lt(cx, splat(n.far_lo[0])) | gt(cx, splat(n.far_hi[0])) | lt(cy, splat(n.far_lo[1])) |
-                       gt(cy, splat(n.far_hi[1])) | lt(cz, splat(n.far_lo[2])) | gt(cz, splat(n.far_hi[2]));
-        const Bits every = lanes & ~in & ~bits(far);
+        Bits every = lanes & ~in;
+        if (every) {
+            const vi far = lt(cx, splat(n.far_lo[0])) | gt(cx, splat(n.far_hi[0])) | lt(cy, splat(n.far_lo[1])) |
+                           gt(cy, splat(n.far_hi[1])) | lt(cz, splat(n.far_lo[2])) | gt(cz, splat(n.far_hi[2]));
+            every &= ~bits(far);
+        }
         const bool box_one = b.kind != kBox && !m.world_planar;
         Bits hits = 0;
         for (Bits r = in | every; r; r &= r - 1) {
@@ -999,7 +1018,7 @@ inline Bits block3(const Model& m, const Query& q, std::size_t c0) {
             f3.p[0] = q0, f3.p[1] = q1, f3.p[2] = q2;
             vd x = c.load(3), y = c.load(4), z = c.load(5), w = c.load(6);
             vd n = x * x + y * y + z * z + w * w;
-            for (int l = 0; l < W; ++l) n[l] = std::sqrt(n[l]);
+            n = vsqrt(n);
             const vi pos = gt(n, zero);
             x = sel(pos, x / n, zero), y = sel(pos, y / n, zero), z = sel(pos, z / n, zero), w = sel(pos, w / n, one);
             const vd xx = x * x, yy = y * y, zz = z * z;
