@@ -122,6 +122,7 @@ struct NativeChecker::Impl {
     // Per level, a lanes::Query with everything but the batch filled in: the per-call set-up
     // was a sixth of narrow_passage's instructions (its calls average six configurations).
     std::vector<lanes::Query> lane_query;
+    std::vector<std::vector<std::uint32_t>> lane_pair_scratch;  // per level: lanes::Query::pair_scratch
     // The every-verdict sieve's room (lanes::Query::pending): kSieveChunk configurations of the
     // widest level.
     std::vector<double> lane_pending;
@@ -496,6 +497,7 @@ struct NativeChecker::Impl {
         for (const Level& l : m.levels) widest = std::max<std::size_t>(widest, l.stride);
         lane_pending.resize(lanes::kSieveChunk * widest);
         lane_pending_index.resize(lanes::kSieveChunk);
+        lane_pair_scratch.reserve(m.levels.size());  // Query::pair_scratch points into each
         for (const Level& l : m.levels) {
             bool level_ok = ok && l.body_begin <= l.body_end;
             for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
@@ -507,6 +509,12 @@ struct NativeChecker::Impl {
             lq.base = static_cast<std::uint8_t>(l.base);
             lq.body_begin = l.body_begin, lq.body_end = l.body_end;
             lq.pair_begin = l.pair_begin, lq.pair_end = l.pair_end;
+            std::vector<std::uint32_t> at;
+            for (std::uint32_t k = l.pair_begin; k < l.pair_end && level_ok; ++k)
+                for (const std::uint32_t i : {m.self_pairs.a[k], m.self_pairs.b[k]})
+                    at.push_back(static_cast<std::uint32_t>((i - l.body_begin) * lanes::kPerBody));
+            lane_pair_scratch.push_back(std::move(at));
+            lq.pair_scratch = lane_pair_scratch.back().data();
             lq.joint_offset = static_cast<std::uint32_t>(joint_offset(l.base));
             lq.reach = reach[lane_query.size()].data();
             lq.fixed_clear = -1;

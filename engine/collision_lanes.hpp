@@ -125,6 +125,8 @@ struct Query {
     std::uint8_t base;  // BaseMode
     bool planar;        // the planar path (NativeChecker::Impl::planar_path)
     std::uint32_t body_begin, body_end, pair_begin, pair_end;
+    // Per self pair of the level, in order: the scratch offsets (in lane vectors) of its bodies.
+    const std::uint32_t* pair_scratch;
     std::uint32_t joint_offset;
     const double* reach;  // per frame of the level
     int fixed_clear;      // fixed base: whether its frame-0 ball is clear (0, 1); else -1

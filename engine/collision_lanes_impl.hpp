@@ -872,16 +872,18 @@ struct Configs {
 // and always overlap ([-r, r] each), so they are not tested.
 template <bool kPlanar, bool kAll>
 [[gnu::always_inline]] inline void self_pairs(const Model& m, const Query& q, const vd_alias* scratch, Outcome<kAll>& o) {
-    for (std::uint32_t k = q.pair_begin; k < q.pair_end && o.alive; ++k) {
-        const std::uint32_t ia = m.pair_a[k], ib = m.pair_b[k];
-        const vd_alias* sa = scratch + (ia - q.body_begin) * kPerBody;
-        const vd_alias* sb = scratch + (ib - q.body_begin) * kPerBody;
+    const std::uint32_t* at = q.pair_scratch;
+    for (std::uint32_t k = q.pair_begin; k < q.pair_end && o.alive; ++k, at += 2) {
+        const vd_alias* sa = scratch + at[0];
+        const vd_alias* sb = scratch + at[1];
         // overlaps(body_box[a], body_box[b]) (broadphase.hpp).
         vi over = le(sa[kLo], sb[kHi]) & le(sb[kLo], sa[kHi]) & le(sa[kLo + 1], sb[kHi + 1]) & le(sb[kLo + 1], sa[kHi + 1]);
         if constexpr (!kPlanar) over &= le(sa[kLo + 2], sb[kHi + 2]) & le(sb[kLo + 2], sa[kHi + 2]);
         Bits cand = bits(over) & o.alive;
+        if (!cand) continue;
+        const std::uint32_t ia = m.pair_a[k], ib = m.pair_b[k];
         if constexpr (!kPlanar)
-            if (cand && m.bodies[ia].kind == kCapsule && m.bodies[ib].kind == kCapsule) {
+            if (m.bodies[ia].kind == kCapsule && m.bodies[ib].kind == kCapsule) {
                 // np::overlap's capsule pair, whole, in the lanes (kuka_iiwa.qs: the pairs' scalar
                 // tests were a seventh of its instructions). (Not on the planar path, whose
                 // bodies carry no z.)
