@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <vector>
 
 #include "engine/broadphase.hpp"
@@ -55,8 +56,11 @@ struct NativeChecker::Impl {
     AxisMasks masks;
     // Beyond the masks in space: each body's obstacles from the one cell of its bounding ball's
     // centre (NearCells); the grid stays for plane scenes and when the cells would be too many.
-    NearCells near_cells;
+    // One NearCells per class of ball radius (init_near), all on the same grid: a small body's
+    // cells list fewer obstacles than the largest body's.
+    std::vector<NearCells> near_cells;  // empty: none
     std::vector<double> body_centre_radius;  // per body: that ball's radius about centre()
+    std::vector<std::uint8_t> body_near_class;  // per body: its NearCells in near_cells
     bool linear = false;     // few obstacles: linear scan over the SoA boxes below
     bool use_masks = false;  // else up to kMaskObstacles: bit masks, not the grid
     bool ball = false;    // few enough obstacles for the reach-ball test
@@ -232,11 +236,13 @@ struct NativeChecker::Impl {
         return {0.5 * (s.a.x + s.b.x), 0.5 * (s.a.y + s.b.y), 0.5 * (s.a.z + s.b.z)};
     }
 
-    // The NearCells of a spatial scene past the masks. Its radius bounds every body's ball with
-    // a margin (rounding in the placed shapes and in the exact tests, ~1e-15 here, must not make
-    // an obstacle left out of a cell one the exact test would call touching); its region is
+    // The NearCells of a spatial scene past the masks. Each one's radius bounds the balls of
+    // its class of bodies with a margin (rounding in the placed shapes and in the exact tests,
+    // ~1e-15 here, must not make an obstacle left out of a cell one the exact test would call
+    // touching); the classes are the largest distinct ball radii (lanes::kNearClasses of them),
+    // a body in the least class at or above its own. They share one grid, whose region is
     // where the centres can be: each level's base positions grown by the level's reach, cut to
-    // the obstacles grown by the radius (farther out a cell would list nothing).
+    // the obstacles grown by the largest radius (farther out a cell would list nothing).
     void init_near(const Model& m, const std::vector<Aabb>& boxes) {
         const Bodies& b = m.bodies;
         double radius = 0;
@@ -248,13 +254,22 @@ struct NativeChecker::Impl {
             radius = std::max(radius, r);
         }
         if (boxes.empty() || b.size() == 0) return;
+        std::vector<double> classes = body_centre_radius;  // descending, distinct
+        std::sort(classes.begin(), classes.end(), std::greater<>());
+        classes.erase(std::unique(classes.begin(), classes.end()), classes.end());
+        if (classes.size() > lanes::kNearClasses) classes.resize(lanes::kNearClasses);
+        body_near_class.assign(b.size(), 0);
+        for (std::size_t i = 0; i < b.size(); ++i)
+            while (body_near_class[i] + 1u < classes.size() && classes[body_near_class[i] + 1u] >= body_centre_radius[i])
+                ++body_near_class[i];
         Aabb all = boxes[0];
         for (const Aabb& x : boxes)
             all = {{std::min(all.lo.x, x.lo.x), std::min(all.lo.y, x.lo.y), std::min(all.lo.z, x.lo.z)},
                    {std::max(all.hi.x, x.hi.x), std::max(all.hi.y, x.hi.y), std::max(all.hi.z, x.hi.z)}};
         double scale = 1;
         for (const double v : {all.lo.x, all.lo.y, all.lo.z, all.hi.x, all.hi.y, all.hi.z}) scale = std::max(scale, std::fabs(v));
-        const double r = radius * (1 + 1e-6) + 1e-6 * scale;
+        const auto grown = [scale](double v) { return v * (1 + 1e-6) + 1e-6 * scale; };
+        const double r = grown(radius);
         const double cell = kNearCellPerRadius * radius;
         Aabb reach_box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
         for (std::size_t li = 0; li < m.levels.size(); ++li) {
@@ -272,7 +287,13 @@ struct NativeChecker::Impl {
         const double g = r + cell;
         const Aabb region{{std::max(all.lo.x - g, reach_box.lo.x), std::max(all.lo.y - g, reach_box.lo.y), std::max(all.lo.z - g, reach_box.lo.z)},
                           {std::min(all.hi.x + g, reach_box.hi.x), std::min(all.hi.y + g, reach_box.hi.y), std::min(all.hi.z + g, reach_box.hi.z)}};
-        near_cells = NearCells(boxes, all, region, r, cell, kNearMaxCells);
+        for (const double c : classes) {
+            near_cells.emplace_back(boxes, all, region, grown(c), cell, kNearMaxCells);
+            if (near_cells.back().empty()) {  // every class has the same grid: all or none
+                near_cells.clear();
+                return;
+            }
+        }
     }
 
     // Why a cell's verdict is certain: frame 1 of a fixed planar base is B N R(theta) with its
@@ -394,6 +415,7 @@ struct NativeChecker::Impl {
             o.frame = b.frame[i];
             o.kind = static_cast<std::uint8_t>(b.kind[i]);
             o.sparse_a = sparse_a[i], o.sparse_b = sparse_b[i];
+            o.near_class = body_near_class.empty() ? 0 : body_near_class[i];
             std::copy(local[i].rot.m, local[i].rot.m + 9, o.local_rot);
             o.local_pos[0] = local[i].pos.x, o.local_pos[1] = local[i].pos.y, o.local_pos[2] = local[i].pos.z;
             o.half[0] = b.half[i].x, o.half[1] = b.half[i].y, o.half[2] = b.half[i].z;
@@ -474,13 +496,16 @@ struct NativeChecker::Impl {
         }
         if (!near_cells.empty()) {
             lanes::Near& n = lm.near;
-            for (int a = 0; a < 3; ++a) {
-                n.lo[a] = near_cells.lo()[a], n.inv[a] = near_cells.inv()[a], n.limit[a] = near_cells.limits()[a];
-                n.far_lo[a] = near_cells.far_lo()[a], n.far_hi[a] = near_cells.far_hi()[a], n.n[a] = near_cells.counts()[a];
+            const NearCells& grid0 = near_cells[0];
+            for (int a = 0; a < 3; ++a)
+                n.lo[a] = grid0.lo()[a], n.inv[a] = grid0.inv()[a], n.limit[a] = grid0.limits()[a], n.n[a] = grid0.counts()[a];
+            n.outside = static_cast<std::uint32_t>(grid0.cells());
+            for (std::size_t c = 0; c < near_cells.size(); ++c) {
+                lanes::Near::Lists& li = n.lists[c];
+                for (int a = 0; a < 3; ++a) li.far_lo[a] = near_cells[c].far_lo()[a], li.far_hi[a] = near_cells[c].far_hi()[a];
+                li.start = near_cells[c].starts();
+                li.items = near_cells[c].items();
             }
-            n.outside = static_cast<std::uint32_t>(near_cells.cells());
-            n.start = near_cells.starts();
-            n.items = near_cells.items();
             lane_box4_store.assign(obstacles.size() * 8 + 8, 0.0);
             double* box4 = aligned64(lane_box4_store);
             for (std::size_t k = 0; k < obstacles.size(); ++k) {
@@ -745,9 +770,11 @@ struct NativeChecker::Impl {
         }
         if (!near_cells.empty()) {
             // Only obstacles listed in the centre's cell can come within the body's ball, and
-            // the rest fail the exact test anyway: the same verdict as the grid's candidates.
-            const std::uint32_t c = near_cells.cell_of(centre(s));
-            for (const std::uint16_t* k = near_cells.begin(c), *e = near_cells.end(c); k != e; ++k)
+            // the rest fail the exact test anyway: the same verdict as the grid's candidates,
+            // and since each class lists them in increasing order, the same first obstacle.
+            const NearCells& nc = near_cells[body_near_class[i]];
+            const std::uint32_t c = nc.cell_of(centre(s));
+            for (const std::uint16_t* k = nc.begin(c), *e = nc.end(c); k != e; ++k)
                 if (olx[*k] <= q.hi.x && q.lo.x <= ohx[*k] && oly[*k] <= q.hi.y && q.lo.y <= ohy[*k] &&
                     olz[*k] <= q.hi.z && q.lo.z <= ohz[*k] && overlap(s, *k))
                     return *k;

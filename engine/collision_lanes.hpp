@@ -36,6 +36,7 @@ struct Body {
     std::uint16_t frame;
     std::uint8_t kind;  // ShapeKind
     std::int8_t sparse_a, sparse_b;
+    std::uint8_t near_class;  // Near::lists
     double local_rot[9], local_pos[3];  // boxes
     double half[3], radius;
     double a[3], b[3];  // capsule ends / sphere centre in the link frame
@@ -57,13 +58,17 @@ struct Shape {
     double a[3], b[3];
 };
 
-// NearCells (broadphase.hpp) in plain form: obstacle_mode 2.
+// NearCells (broadphase.hpp) in plain form: obstacle_mode 2. One grid, and per class of body
+// radius (Body::near_class) the lists of the obstacles near each cell for that radius.
+inline constexpr std::size_t kNearClasses = 4;
 struct Near {
     double lo[3], inv[3], limit[3];   // cell of p: (p - lo) * inv, in range when below limit
-    double far_lo[3], far_hi[3];      // outside the cells and beyond these: no obstacle is near
     std::uint32_t n[3], outside;      // cells per axis; `outside` lists none, `outside` + 1 all
-    const std::uint32_t* start;       // outside + 3 offsets into items
-    const std::uint16_t* items;
+    struct Lists {
+        double far_lo[3], far_hi[3];  // outside the cells and beyond these: no obstacle is near
+        const std::uint32_t* start;   // outside + 3 offsets into items
+        const std::uint16_t* items;
+    } lists[kNearClasses];
     // The obstacle boxes again, 8 doubles each, 32-byte aligned: lo x, y, z, 0, hi x, y, z, 0
     // (one vector compare a bound, the zeros always in order: a box test is two compares and
     // one branch, not six, on a result the predictor could not guess).

@@ -750,13 +750,14 @@ template <bool kPlanar, bool kAll>
         const vd cy = b.kind == kBox ? s[kPos + 1] : half * (s[kA + 1] + s[kB + 1]);
         const vd cz = b.kind == kBox ? s[kPos + 2] : half * (s[kA + 2] + s[kB + 2]);
         const Near& n = m.near;
+        const Near::Lists& li = n.lists[b.near_class];
         std::uint32_t cell[W];
         const Bits in = near_cells(n, cx, cy, cz, cell) & lanes;
         // Outside the cells: no obstacle beyond far_lo, far_hi, else every obstacle.
         Bits every = lanes & ~in;
         if (every) {
-            const vi far = lt(cx, splat(n.far_lo[0])) | gt(cx, splat(n.far_hi[0])) | lt(cy, splat(n.far_lo[1])) |
-                           gt(cy, splat(n.far_hi[1])) | lt(cz, splat(n.far_lo[2])) | gt(cz, splat(n.far_hi[2]));
+            const vi far = lt(cx, splat(li.far_lo[0])) | gt(cx, splat(li.far_hi[0])) | lt(cy, splat(li.far_lo[1])) |
+                           gt(cy, splat(li.far_hi[1])) | lt(cz, splat(li.far_lo[2])) | gt(cz, splat(li.far_hi[2]));
             every &= ~bits(far);
         }
         const bool box_one = b.kind != kBox && !m.world_planar;
@@ -765,8 +766,8 @@ template <bool kPlanar, bool kAll>
             const int l = __builtin_ctz(r);
             const std::uint32_t c = in >> l & 1 ? cell[l] : n.outside + 1;
             const LaneBox lb = lane_box(s, l);
-            for (std::uint32_t j = n.start[c], e = n.start[c + 1]; j < e; ++j) {
-                const std::uint32_t k = n.items[j];
+            for (std::uint32_t j = li.start[c], e = li.start[c + 1]; j < e; ++j) {
+                const std::uint32_t k = li.items[j];
                 // overlaps(body_box, obstacle box) (broadphase.hpp), then the exact test.
                 if (!box4_meets(lb, n.box4 + 8 * k)) continue;
                 if (box_one && m.obstacles[k].kind == kBox ? exact_box_one(m, b, s, k, l)
