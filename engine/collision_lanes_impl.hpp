@@ -765,8 +765,11 @@ template <bool kPlanar, bool kAll>
         for (Bits r = in | every; r; r &= r - 1) {
             const int l = __builtin_ctz(r);
             const std::uint32_t c = in >> l & 1 ? cell[l] : n.outside + 1;
+            std::uint32_t j = li.start[c];
+            const std::uint32_t e = li.start[c + 1];
+            if (j == e) continue;  // many cells list nothing
             const LaneBox lb = lane_box(s, l);
-            for (std::uint32_t j = li.start[c], e = li.start[c + 1]; j < e; ++j) {
+            for (; j < e; ++j) {
                 const std::uint32_t k = li.items[j];
                 // overlaps(body_box, obstacle box) (broadphase.hpp), then the exact test.
                 if (!box4_meets(lb, n.box4 + 8 * k)) continue;
