@@ -551,20 +551,26 @@ struct NativeChecker::Impl {
             first_hit_rate.push_back(0);
         }
         set_isa(default_simd());
+        set_isa<true>(default_simd_every());
     }
 
+    // Both entry points on `want`; with kEveryOnly, only collisions()'s (default_simd_every).
+    template <bool kEveryOnly = false>
     bool set_isa(SimdIsa want) {
         if (!simd_supported(want)) return false;
-        isa = want;
+        decltype(lane_first) to_first = nullptr;
+        decltype(lane_all) to_all = nullptr;
         switch (want) {
-            case SimdIsa::Scalar: lane_first = nullptr, lane_all = nullptr; break;
-            case SimdIsa::Sse2: lane_first = &lanes::first_sse2, lane_all = &lanes::all_sse2; break;
+            case SimdIsa::Scalar: break;
+            case SimdIsa::Sse2: to_first = &lanes::first_sse2, to_all = &lanes::all_sse2; break;
 #ifdef QS_WIDE_LANES
-            case SimdIsa::Avx2: lane_first = &lanes::first_avx2, lane_all = &lanes::all_avx2; break;
-            case SimdIsa::Avx512: lane_first = &lanes::first_avx512, lane_all = &lanes::all_avx512; break;
+            case SimdIsa::Avx2: to_first = &lanes::first_avx2, to_all = &lanes::all_avx2; break;
+            case SimdIsa::Avx512: to_first = &lanes::first_avx512, to_all = &lanes::all_avx512; break;
 #endif
             default: return false;
         }
+        lane_all = to_all;
+        if (!kEveryOnly) isa = want, lane_first = to_first;
         return true;
     }
 

@@ -28,9 +28,10 @@ struct Contact {
 
 class NativeChecker {
 public:
-    // Batches of two or more configurations go through the lane path of default_simd() (scenes
-    // of at most 64 obstacles, and spatial scenes whose NearCells fit): the same verdicts as the
-    // scalar path, several configurations per instruction.
+    // Batches of two or more configurations go through the lane path (scenes of at most 64
+    // obstacles, and spatial scenes whose NearCells fit) of default_simd(), collisions()'s of
+    // default_simd_every(): the same verdicts as the scalar path, several configurations per
+    // instruction.
     explicit NativeChecker(const Model& model);
     ~NativeChecker();
     NativeChecker(NativeChecker&&) noexcept;
@@ -50,8 +51,8 @@ public:
     // The first contact found, for diagnostics (slow path, not for planning).
     [[nodiscard]] std::optional<Contact> find_contact(std::size_t level, const double* q);
 
-    // The lane path's instruction set (Scalar: every configuration on its own); false, and no
-    // change, when the CPU lacks it. Tests force each one in turn.
+    // The lane path's instruction set (Scalar: every configuration on its own), for both entry
+    // points; false, and no change, when the CPU lacks it. Tests force each one in turn.
     bool set_simd(SimdIsa isa);
     [[nodiscard]] SimdIsa simd() const;
 

@@ -13,6 +13,9 @@ enum class SimdIsa : std::uint8_t { Scalar, Sse2, Avx2, Avx512 };
 // AVX2 where the CPU has it, else Scalar, unless the environment variable QS_SIMD names another
 // (scalar, sse2, avx2, avx512; one the CPU lacks is ignored). Read once per process.
 [[nodiscard]] SimdIsa default_simd();
+// For batches that want every verdict (NativeChecker::collisions): AVX-512 where the CPU has it,
+// else default_simd(); QS_SIMD, when it names one, chooses for both.
+[[nodiscard]] SimdIsa default_simd_every();
 [[nodiscard]] const char* simd_name(SimdIsa isa);
 
 }  // namespace qs

@@ -158,8 +158,8 @@ int main(int argc, char** argv) {
         }
     }
     if (n == 0) n = 1;
-    std::printf("%zu random configurations of each full robot, native (lanes: %s; QS_SIMD=scalar|sse2|avx2|avx512) "
-                "vs FCL (%s)\n\n", n, simd_name(default_simd()),
+    std::printf("%zu random configurations of each full robot, native (lanes: %s, every verdict %s; "
+                "QS_SIMD=scalar|sse2|avx2|avx512) vs FCL (%s)\n\n", n, simd_name(default_simd()), simd_name(default_simd_every()),
                 FclChecker::default_solver == FclSolver::Libccd ? "GST_LIBCCD" : "GST_INDEP");
     std::printf("| scene | dof | obstacles | bodies | self pairs | colliding | native ns/config, sweep | FCL ns/config, sweep "
                 "| FCL / native, sweep | native ns/config, every verdict | FCL ns/config, every verdict | FCL / native, every verdict "
