@@ -36,6 +36,7 @@ struct Body {
     std::uint16_t frame;
     std::uint8_t kind;  // ShapeKind
     std::int8_t sparse_a, sparse_b;
+    std::uint8_t near_class;  // Near::lists
     double local_rot[9], local_pos[3];  // boxes
     double half[3], radius;
     double a[3], b[3];  // capsule ends / sphere centre in the link frame
@@ -57,13 +58,21 @@ struct Shape {
     double a[3], b[3];
 };
 
-// NearCells (broadphase.hpp) in plain form: obstacle_mode 2.
+// NearCells (broadphase.hpp) in plain form: obstacle_mode 2. One grid, and per class of body
+// radius (Body::near_class) the lists of the obstacles near each cell for that radius.
+inline constexpr std::size_t kNearClasses = 4;
 struct Near {
     double lo[3], inv[3], limit[3];   // cell of p: (p - lo) * inv, in range when below limit
-    double far_lo[3], far_hi[3];      // outside the cells and beyond these: no obstacle is near
     std::uint32_t n[3], outside;      // cells per axis; `outside` lists none, `outside` + 1 all
-    const std::uint32_t* start;       // outside + 3 offsets into items
-    const std::uint16_t* items;
+    struct Lists {
+        double far_lo[3], far_hi[3];  // outside the cells and beyond these: no obstacle is near
+        const std::uint32_t* start;   // outside + 3 offsets into items
+        const std::uint16_t* items;
+    } lists[kNearClasses];
+    // The obstacle boxes again, 8 doubles each, 32-byte aligned: lo x, y, z, 0, hi x, y, z, 0
+    // (one vector compare a bound, the zeros always in order: a box test is two compares and
+    // one branch, not six, on a result the predictor could not guess).
+    const double* box4;
 };
 
 // AxisMasks (broadphase.hpp) of one word in plain form: obstacle_mode 1.
@@ -113,14 +122,16 @@ struct Model {
     // the lane units are built without exceptions (engine/CMakeLists.txt).
     bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k) noexcept;
     bool (*pair_exact)(void* context, const Shape& a, const Shape& b) noexcept;
-    // np::local_segment_box_sq<true>(la, lb, h, l2) <= l2: the last step of segment_box_within_radii.
-    bool (*segment_box_rest)(const double la[3], const double lb[3], const double h[3], double l2) noexcept;
+    // np::local_segment_box_within(la, lb, h, limit): the last step of segment_box_within_radii.
+    bool (*segment_box_rest)(const double la[3], const double lb[3], const double h[3], double limit) noexcept;
 };
 
 struct Query {
     std::uint8_t base;  // BaseMode
     bool planar;        // the planar path (NativeChecker::Impl::planar_path)
     std::uint32_t body_begin, body_end, pair_begin, pair_end;
+    // Per self pair of the level, in order: the scratch offsets (in lane vectors) of its bodies.
+    const std::uint32_t* pair_scratch;
     std::uint32_t joint_offset;
     const double* reach;  // per frame of the level
     int fixed_clear;      // fixed base: whether its frame-0 ball is clear (0, 1); else -1
