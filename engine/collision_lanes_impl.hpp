@@ -1106,7 +1106,8 @@ std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collisio
     std::memset(in_collision, 0, q.count);
     std::size_t hits = 0;
     const auto record = [&](Bits hit, std::size_t b0) {
-        for (Bits r = hit; r; r &= r - 1) in_collision[q.pending_index[b0 + static_cast<std::size_t>(__builtin_ctz(r))]] = 1;
+        const std::size_t n = open_q.count - b0 < static_cast<std::size_t>(W) ? open_q.count - b0 : W;
+        for (std::size_t l = 0; l < n; ++l) in_collision[q.pending_index[b0 + l]] |= static_cast<std::uint8_t>(hit >> l & 1u);
         hits += static_cast<std::size_t>(__builtin_popcount(hit));
     };
     for (std::size_t c0 = 0; c0 < q.count;) {
@@ -1121,8 +1122,13 @@ std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collisio
             if (q.planar) clear = ball_clear<true>(m, x, y, splat(0), q.reach[0]);
             else if (q.base == kR2 || q.base == kSE2) clear = ball_clear<false>(m, x, y, splat(0), q.reach[0]);
             else clear = ball_clear<false>(m, x, y, c.load(2), q.reach[0]);
-            for (Bits r = ~clear & below(static_cast<int>(c.valid)); r; r &= r - 1)
-                q.pending_index[open++] = static_cast<std::uint32_t>(c0 + static_cast<std::size_t>(__builtin_ctz(r)));
+            // Every lane's index stored, the count advanced by the lane's bit: no branch on how
+            // many lanes are open, which the predictor cannot guess.
+            const Bits open_lanes = ~clear & below(static_cast<int>(c.valid));
+            for (int l = 0; l < W; ++l) {
+                q.pending_index[open] = static_cast<std::uint32_t>(c0 + static_cast<std::size_t>(l));
+                open += open_lanes >> l & 1u;
+            }
         }
         open_q.count = open;
         for (std::size_t b0 = 0; b0 < open; b0 += W)
