@@ -828,6 +828,20 @@ template <bool kPlanar, bool kAll>
     return kAll ? gone : gone & (0u - gone);
 }
 
+#if defined(__AVX512F__) && QS_LANES == 8
+// Coordinates j and j + 1 of eight configurations (rows p[0..7], each already at j): eight
+// two-double loads, two 512-bit rows and two unpacks instead of sixteen inserts.
+[[gnu::always_inline]] inline void load_pair8(const double* const* p, vd& a, vd& b) {
+    const auto half = [](const double* x, const double* y) {
+        return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(x)), _mm_loadu_pd(y), 1);
+    };
+    const __m512d even = _mm512_insertf64x4(_mm512_castpd256_pd512(half(p[0], p[2])), half(p[4], p[6]), 1);
+    const __m512d odd = _mm512_insertf64x4(_mm512_castpd256_pd512(half(p[1], p[3])), half(p[5], p[7]), 1);
+    a = (vd)_mm512_unpacklo_pd(even, odd);
+    b = (vd)_mm512_unpackhi_pd(even, odd);
+}
+#endif
+
 // A block's configurations: coordinate j of each lane. Lanes past the batch's end repeat its
 // last configuration (their verdicts are ignored).
 struct Configs {
@@ -858,6 +872,13 @@ struct Configs {
             const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + stride)), _mm_loadu_pd(p + 3 * stride), 1);
             a = (vd)_mm256_unpacklo_pd(r02, r13);
             b = (vd)_mm256_unpackhi_pd(r02, r13);
+            return;
+        }
+#elif defined(__AVX512F__) && QS_LANES == 8
+        if (full()) {
+            const double* p[8];
+            for (std::size_t l = 0; l < 8; ++l) p[l] = base + l * stride + j;
+            load_pair8(p, a, b);
             return;
         }
 #elif defined(__SSE2__) && QS_LANES == 2
@@ -894,6 +915,10 @@ struct PickedConfigs {
         const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(row[1] + j)), _mm_loadu_pd(row[3] + j), 1);
         a = (vd)_mm256_unpacklo_pd(r02, r13);
         b = (vd)_mm256_unpackhi_pd(r02, r13);
+#elif defined(__AVX512F__) && QS_LANES == 8
+        const double* p[8];
+        for (std::size_t l = 0; l < 8; ++l) p[l] = row[l] + j;
+        load_pair8(p, a, b);
 #elif defined(__SSE2__) && QS_LANES == 2
         const __m128d r0 = _mm_loadu_pd(row[0] + j), r1 = _mm_loadu_pd(row[1] + j);
         a = (vd)_mm_unpacklo_pd(r0, r1);
