@@ -832,13 +832,16 @@ template <bool kPlanar, bool kAll>
 // Coordinates j and j + 1 of eight configurations (rows p[0..7], each already at j): eight
 // two-double loads, two 512-bit rows and two unpacks instead of sixteen inserts.
 [[gnu::always_inline]] inline void load_pair8(const double* const* p, vd& a, vd& b) {
+    typedef double v4 __attribute__((vector_size(32)));
     const auto half = [](const double* x, const double* y) {
-        return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(x)), _mm_loadu_pd(y), 1);
+        return (v4)_mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(x)), _mm_loadu_pd(y), 1);
     };
-    const __m512d even = _mm512_insertf64x4(_mm512_castpd256_pd512(half(p[0], p[2])), half(p[4], p[6]), 1);
-    const __m512d odd = _mm512_insertf64x4(_mm512_castpd256_pd512(half(p[1], p[3])), half(p[5], p[7]), 1);
-    a = (vd)_mm512_unpacklo_pd(even, odd);
-    b = (vd)_mm512_unpackhi_pd(even, odd);
+    // Shuffles rather than _mm512_insertf64x4 and _mm512_unpack*_pd, whose undefined merge
+    // source GCC 12 warns of; the same instructions.
+    const vd even = __builtin_shufflevector(half(p[0], p[2]), half(p[4], p[6]), 0, 1, 2, 3, 4, 5, 6, 7);
+    const vd odd = __builtin_shufflevector(half(p[1], p[3]), half(p[5], p[7]), 0, 1, 2, 3, 4, 5, 6, 7);
+    a = __builtin_shufflevector(even, odd, 0, 8, 2, 10, 4, 12, 6, 14);
+    b = __builtin_shufflevector(even, odd, 1, 9, 3, 11, 5, 13, 7, 15);
 }
 #endif
 
