@@ -1,7 +1,8 @@
 // The lane path's body (see collision_lanes.hpp), included once per instruction set by
 // collision_lanes_{sse2,avx2,avx512}.cpp with QS_LANES (lanes per register), QS_LANES_ENTRY and
-// QS_LANES_ALL_ENTRY (the entry points' names) defined. Everything lives in an anonymous namespace: each of those
-// translation units keeps its own copy, built for its own instruction set, and shares no code.
+// QS_LANES_ALL_ENTRY (the entry points' names) defined. Everything lives in an anonymous
+// namespace: each of those translation units keeps its own copy, built for its own instruction
+// set, and shares no code.
 //
 // Each function mirrors a scalar one (named in its comment) operation by operation, in the same
 // order and with the same constants, so that every lane holds the bits the scalar path computes
@@ -331,6 +332,15 @@ template <bool kPlanar>
     return ~bits(hit) & kAllLanes;
 }
 
+// The frame-0 reach ball of a moving base (its position x, y and, for R3 and SE(3) bases, z):
+// the lanes it clears, as block3 tests it first and the every-verdict sieve does (block2, planar
+// only, calls ball_clear<true> itself).
+[[gnu::always_inline]] inline Bits base_ball_clear(const Model& m, const Query& q, vd x, vd y, vd z) {
+    if (q.planar) return ball_clear<true>(m, x, y, splat(0), q.reach[0]);
+    const bool in_plane = q.base == kR2 || q.base == kSE2;  // coordinate 2, if any, is a heading
+    return ball_clear<false>(m, x, y, in_plane ? splat(0) : z, q.reach[0]);
+}
+
 // A body's lane vectors in the scratch: a (3), b (3), box lo (3), hi (3), box pose rot (9), pos (3).
 enum : int { kA = 0, kB = 3, kLo = 6, kHi = 9, kRot = 12, kPos = 21 };
 
@@ -453,7 +463,8 @@ inline Shape lane_shape(const Body& b, const vd_alias* s, int l) {
 
 // The lanes in `lanes` where body b (placed in s) overlaps obstacle k, as the scalar overlap()
 // decides: the cheap shortcuts of its first test in the lanes, the rest per lane in the scalar
-// function itself. Only the lowest hit matters to the caller; lanes above a hit are not tested.
+// function itself. Unless kAll, only the lowest hit matters to the caller, and lanes above a
+// certain hit are not sent to the scalar test.
 // The lanes of `maybe` in increasing order through the scalar exact test: the lanes that hit
 // (kAll), or the lowest one (the lanes above it do not matter), or 0. Out of line: most
 // candidates are decided by the shortcuts in the lanes.
@@ -621,7 +632,8 @@ inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std:
     return m.segment_box_rest(la, lb, o.half, limit);
 }
 
-// Obstacle k against the lanes of body b still in `lanes`; drops the lanes above a hit.
+// Obstacle k against the lanes of body b still in `lanes`; drops the lanes hit (kAll), or every
+// lane from the lowest hit up.
 // kPlanar: every box, the bodies' (place_body2) and the obstacles', spans z = 0
 // (NativeChecker::Impl::planar), so the z overlap is certain.
 // exact_obstacle<false> out of line, as it was before the planar shortcuts were inlined: inline,
@@ -744,7 +756,8 @@ template <bool kPlanar, bool kAll>
                 test_obstacle<kPlanar, kAll>(m, b, s, m.group_member[j], lanes);
         }
     } else if (m.obstacle_mode == 2) {
-        // Lane by lane, lowest first: the first hit is the answer. The centre as
+        // Lane by lane, lowest first: a lane's first hit decides it (and, unless kAll, the
+        // block's answer). The centre as
         // NativeChecker::Impl::centre computes it, its cell as NearCells::cell_of, in the lanes.
         const vd half = splat(0.5);
         const vd cx = b.kind == kBox ? s[kPos] : half * (s[kA] + s[kB]);
@@ -828,22 +841,40 @@ template <bool kPlanar, bool kAll>
     return kAll ? gone : gone & (0u - gone);
 }
 
+// Coordinates j and j + 1 of W configurations, from rows p(0) .. p(W - 1) each already at j (a
+// callable rather than an array of pointers, which GCC kept in memory): two-double loads and
+// unpacks instead of one insert per lane and coordinate (with 8 lanes GCC had built each pair
+// from sixteen inserts). Without a vector path: false, and nothing loaded.
+template <class Row>
+[[gnu::always_inline]] inline bool pair_from_rows(const Row& p, vd& a, vd& b) {
 #if defined(__AVX512F__) && QS_LANES == 8
-// Coordinates j and j + 1 of eight configurations (rows p[0..7], each already at j): eight
-// two-double loads, two 512-bit rows and two unpacks instead of sixteen inserts.
-[[gnu::always_inline]] inline void load_pair8(const double* const* p, vd& a, vd& b) {
     typedef double v4 __attribute__((vector_size(32)));
     const auto half = [](const double* x, const double* y) {
         return (v4)_mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(x)), _mm_loadu_pd(y), 1);
     };
     // Shuffles rather than _mm512_insertf64x4 and _mm512_unpack*_pd, whose undefined merge
     // source GCC 12 warns of; the same instructions.
-    const vd even = __builtin_shufflevector(half(p[0], p[2]), half(p[4], p[6]), 0, 1, 2, 3, 4, 5, 6, 7);
-    const vd odd = __builtin_shufflevector(half(p[1], p[3]), half(p[5], p[7]), 0, 1, 2, 3, 4, 5, 6, 7);
+    const vd even = __builtin_shufflevector(half(p(0), p(2)), half(p(4), p(6)), 0, 1, 2, 3, 4, 5, 6, 7);
+    const vd odd = __builtin_shufflevector(half(p(1), p(3)), half(p(5), p(7)), 0, 1, 2, 3, 4, 5, 6, 7);
     a = __builtin_shufflevector(even, odd, 0, 8, 2, 10, 4, 12, 6, 14);
     b = __builtin_shufflevector(even, odd, 1, 9, 3, 11, 5, 13, 7, 15);
-}
+    return true;
+#elif defined(__AVX__) && QS_LANES == 4
+    const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p(0))), _mm_loadu_pd(p(2)), 1);
+    const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p(1))), _mm_loadu_pd(p(3)), 1);
+    a = (vd)_mm256_unpacklo_pd(r02, r13);
+    b = (vd)_mm256_unpackhi_pd(r02, r13);
+    return true;
+#elif defined(__SSE2__) && QS_LANES == 2
+    const __m128d r0 = _mm_loadu_pd(p(0)), r1 = _mm_loadu_pd(p(1));
+    a = (vd)_mm_unpacklo_pd(r0, r1);
+    b = (vd)_mm_unpackhi_pd(r0, r1);
+    return true;
+#else
+    (void)p, (void)a, (void)b;
+    return false;
 #endif
+}
 
 // A block's configurations: coordinate j of each lane. Lanes past the batch's end repeat its
 // last configuration (their verdicts are ignored).
@@ -865,33 +896,11 @@ struct Configs {
         }
         return v;
     }
-    // Coordinates j and j + 1 (j + 1 < stride) together: two-double loads and unpacks instead of
-    // one insert per lane and coordinate.
+    // Coordinates j and j + 1 (j + 1 < stride) together (pair_from_rows).
     [[gnu::always_inline]] void load_pair(std::size_t j, vd& a, vd& b) const {
-#if defined(__AVX__) && QS_LANES == 4
         if (full()) {
-            const double* p = base + j;
-            const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p)), _mm_loadu_pd(p + 2 * stride), 1);
-            const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(p + stride)), _mm_loadu_pd(p + 3 * stride), 1);
-            a = (vd)_mm256_unpacklo_pd(r02, r13);
-            b = (vd)_mm256_unpackhi_pd(r02, r13);
-            return;
+            if (pair_from_rows([&](std::size_t l) { return base + l * stride + j; }, a, b)) return;
         }
-#elif defined(__AVX512F__) && QS_LANES == 8
-        if (full()) {
-            const double* p[8];
-            for (std::size_t l = 0; l < 8; ++l) p[l] = base + l * stride + j;
-            load_pair8(p, a, b);
-            return;
-        }
-#elif defined(__SSE2__) && QS_LANES == 2
-        if (full()) {
-            const __m128d r0 = _mm_loadu_pd(base + j), r1 = _mm_loadu_pd(base + stride + j);
-            a = (vd)_mm_unpacklo_pd(r0, r1);
-            b = (vd)_mm_unpackhi_pd(r0, r1);
-            return;
-        }
-#endif
         a = load(j), b = load(j + 1);
     }
 };
@@ -913,22 +922,7 @@ struct PickedConfigs {
         return v;
     }
     [[gnu::always_inline]] void load_pair(std::size_t j, vd& a, vd& b) const {
-#if defined(__AVX__) && QS_LANES == 4
-        const __m256d r02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(row[0] + j)), _mm_loadu_pd(row[2] + j), 1);
-        const __m256d r13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(row[1] + j)), _mm_loadu_pd(row[3] + j), 1);
-        a = (vd)_mm256_unpacklo_pd(r02, r13);
-        b = (vd)_mm256_unpackhi_pd(r02, r13);
-#elif defined(__AVX512F__) && QS_LANES == 8
-        const double* p[8];
-        for (std::size_t l = 0; l < 8; ++l) p[l] = row[l] + j;
-        load_pair8(p, a, b);
-#elif defined(__SSE2__) && QS_LANES == 2
-        const __m128d r0 = _mm_loadu_pd(row[0] + j), r1 = _mm_loadu_pd(row[1] + j);
-        a = (vd)_mm_unpacklo_pd(r0, r1);
-        b = (vd)_mm_unpackhi_pd(r0, r1);
-#else
-        a = load(j), b = load(j + 1);
-#endif
+        if (!pair_from_rows([&](std::size_t l) { return row[l] + j; }, a, b)) a = load(j), b = load(j + 1);
     }
 };
 
@@ -1061,8 +1055,7 @@ inline Outcome<kAll> block3(const Model& m, const Query& q, std::size_t c0) {
         clear0 = kAllLanes;
     } else if (m.ball && kStage != kPastBall) {
         if (q.base == kNone) clear0 = q.fixed_clear == 1 ? kAllLanes : 0;
-        else if (q.base == kR2 || q.base == kSE2) clear0 = ball_clear<false>(m, q0, q1, splat(0), q.reach[0]);
-        else clear0 = ball_clear<false>(m, q0, q1, q2, q.reach[0]);
+        else clear0 = base_ball_clear(m, q, q0, q1, q2);
     }
     if (!has_pairs) {
         o.alive &= ~clear0;
@@ -1141,15 +1134,12 @@ std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collisio
     for (std::size_t c0 = 0; c0 < q.count;) {
         std::size_t open = 0;
         for (; c0 < q.count && open + W <= kSieveChunk; c0 += W) {
-            // block2's and block3's frame-0 ball test, the same call, here rather than through a
-            // kBallOnly block: that cost ~25% more on narrow_passage.qs (a call and its set-up).
+            // The blocks' frame-0 ball test here rather than in a block that stops after it: that
+            // cost ~25% more on narrow_passage.qs (a call and a block's set-up).
             const Configs c(q, c0);
             vd x, y;
             c.load_pair(0, x, y);
-            Bits clear;
-            if (q.planar) clear = ball_clear<true>(m, x, y, splat(0), q.reach[0]);
-            else if (q.base == kR2 || q.base == kSE2) clear = ball_clear<false>(m, x, y, splat(0), q.reach[0]);
-            else clear = ball_clear<false>(m, x, y, c.load(2), q.reach[0]);
+            const Bits clear = base_ball_clear(m, q, x, y, q.base == kR3 || q.base == kSE3 ? c.load(2) : splat(0));
             // Every lane's index stored, the count advanced by the lane's bit: no branch on how
             // many lanes are open, which the predictor cannot guess.
             const Bits open_lanes = ~clear & below(static_cast<int>(c.valid));

@@ -26,10 +26,16 @@ namespace {
 
 constexpr SimdIsa kLaneIsas[] = {SimdIsa::Sse2, SimdIsa::Avx2, SimdIsa::Avx512};
 
+// A checker on `isa` (one the CPU has).
+NativeChecker checker_on(const Model& m, SimdIsa isa) {
+    NativeChecker c(m);
+    REQUIRE(c.set_simd(isa));
+    return c;
+}
+
 // Per configuration, whether it collides: the scalar path, one configuration per call.
 std::vector<std::uint8_t> scalar_verdicts(const Model& m, std::size_t level, const std::vector<double>& configs) {
-    NativeChecker c(m);
-    REQUIRE(c.set_simd(SimdIsa::Scalar));
+    NativeChecker c = checker_on(m, SimdIsa::Scalar);
     const std::size_t stride = m.levels[level].stride;
     std::vector<std::uint8_t> v(configs.size() / stride);
     for (std::size_t i = 0; i < v.size(); ++i) v[i] = !c.is_free(level, configs.data() + i * stride);
@@ -40,8 +46,7 @@ std::vector<std::uint8_t> scalar_verdicts(const Model& m, std::size_t level, con
 // tools/bench_collision does), resuming after each hit; returns the mismatches against `truth`.
 std::size_t mismatches(const Model& m, std::size_t level, const std::vector<double>& configs,
                        const std::vector<std::uint8_t>& truth, SimdIsa isa, std::uint64_t seed) {
-    NativeChecker c(m);
-    REQUIRE(c.set_simd(isa));
+    NativeChecker c = checker_on(m, isa);
     const std::size_t stride = m.levels[level].stride, n = truth.size();
     std::mt19937_64 rng(seed);
     std::size_t bad = 0;
@@ -69,8 +74,7 @@ std::size_t mismatches(const Model& m, std::size_t level, const std::vector<doub
 // the verdicts or counts that differ from `truth`.
 std::size_t verdict_mismatches(const Model& m, std::size_t level, const std::vector<double>& configs,
                                const std::vector<std::uint8_t>& truth, SimdIsa isa, std::uint64_t seed) {
-    NativeChecker c(m);
-    REQUIRE(c.set_simd(isa));
+    NativeChecker c = checker_on(m, isa);
     const std::size_t stride = m.levels[level].stride, n = truth.size();
     std::mt19937_64 rng(seed);
     std::vector<std::uint8_t> got(n, 2);
