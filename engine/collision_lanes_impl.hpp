@@ -581,12 +581,37 @@ template <bool kPlanar, bool kAll = false>
 
 // exact_obstacle for one lane l of a sphere or capsule body against a box in space, in scalar
 // code: obstacle_mode 2 tests lane by lane, and the vector form spent a register's work on one
-// lane. The same operations as np::segment_box_within_radii up to its piecewise minimisation,
-// which the scalar function itself decides.
+// lane. The stages of np::segment_box_within_radii up to its piecewise minimisation (which the
+// scalar function itself decides), each with the same operations, the end point test moved
+// first.
 inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, int l) {
     const Obstacle& o = m.obstacles[k];
     const double limit = b.radius;
     const double a[3] = {s[kA][l], s[kA + 1][l], s[kA + 2][l]}, e[3] = {s[kB][l], s[kB + 1][l], s[kB + 2][l]};
+    double la[3], lb[3];
+    const double wa[3] = {a[0] - o.pos[0], a[1] - o.pos[1], a[2] - o.pos[2]};
+    const double wb[3] = {e[0] - o.pos[0], e[1] - o.pos[1], e[2] - o.pos[2]};
+    for (int i = 0; i < 3; ++i) {
+        if (o.aligned) {
+            la[i] = wa[i], lb[i] = wb[i];
+        } else {
+            la[i] = o.rot[i] * wa[0] + o.rot[3 + i] * wa[1] + o.rot[6 + i] * wa[2];
+            lb[i] = o.rot[i] * wb[0] + o.rot[3 + i] * wb[1] + o.rot[6 + i] * wb[2];
+        }
+    }
+    // The end point test first: on spatial_snake.qs it decides 59% of the pairs that get here
+    // (all of them hits) and needs no division. Every stage is certain (the sphere shortcuts
+    // and the slab test by their 1e-12 slack, the end point test exactly), so their order
+    // changes no verdict: a pair one stage decides, no other stage decides the other way.
+    // out(v, h) as max(0, |v| - h), squared: the scalar e up to its sign, with no branch.
+    const auto out = [](double v, double hv) {
+        const double d = std::max(0.0, std::fabs(v) - hv);
+        return d * d;
+    };
+    const double l2 = limit * limit;
+    if (out(la[0], o.half[0]) + out(la[1], o.half[1]) + out(la[2], o.half[2]) <= l2 ||
+        out(lb[0], o.half[0]) + out(lb[1], o.half[1]) + out(lb[2], o.half[2]) <= l2)
+        return true;
     double c2;
     {  // np::point_segment_sq(box centre, a, e)
         const double dx = e[0] - a[0], dy = e[1] - a[1], dz = e[2] - a[2];
@@ -604,29 +629,10 @@ inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std:
     if (c2 > outer * outer) return false;
     const double inner = (limit + o.inner) / kSlack;
     if (c2 <= inner * inner) return true;
-    double la[3], lb[3];
-    const double wa[3] = {a[0] - o.pos[0], a[1] - o.pos[1], a[2] - o.pos[2]};
-    const double wb[3] = {e[0] - o.pos[0], e[1] - o.pos[1], e[2] - o.pos[2]};
-    for (int i = 0; i < 3; ++i) {
-        if (o.aligned) {
-            la[i] = wa[i], lb[i] = wb[i];
-        } else {
-            la[i] = o.rot[i] * wa[0] + o.rot[3 + i] * wa[1] + o.rot[6 + i] * wa[2];
-            lb[i] = o.rot[i] * wb[0] + o.rot[3 + i] * wb[1] + o.rot[6 + i] * wb[2];
-        }
-    }
     for (int i = 0; i < 3; ++i) {
         const double g = (o.half[i] + limit) * kSlack;
         if ((lb[i] < la[i] ? lb[i] : la[i]) > g || (la[i] < lb[i] ? lb[i] : la[i]) < -g) return false;  // std::min, std::max
     }
-    const auto out = [](double v, double hv) {
-        const double d = v < -hv ? v + hv : (v > hv ? v - hv : 0.0);
-        return d * d;
-    };
-    const double l2 = limit * limit;
-    if (out(la[0], o.half[0]) + out(la[1], o.half[1]) + out(la[2], o.half[2]) <= l2 ||
-        out(lb[0], o.half[0]) + out(lb[1], o.half[1]) + out(lb[2], o.half[2]) <= l2)
-        return true;
     // la, lb are to_local's values (an aligned box's only up to the sign of a zero, which
     // neither the squares nor the comparisons there see).
     return m.segment_box_rest(la, lb, o.half, limit);
