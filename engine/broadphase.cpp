@@ -141,6 +141,7 @@ NearCells::NearCells(std::span<const Aabb> boxes, const Aabb& all, const Aabb& r
         total *= n_[a];
         lo_[a] = rlo[a];
         inv_[a] = n_[a] / ext;
+        side_[a] = 1 / inv_[a];
         nd_[a] = n_[a];
     }
     if (total > static_cast<double>(max_cells)) return;

@@ -122,6 +122,10 @@ struct NativeChecker::Impl {
     double* lane_scratch = nullptr;  // 64-byte aligned into lane_store
     std::vector<double> lane_box_store;  // lanes::Model::boxes, 64-byte aligned inside
     std::vector<double> lane_box4_store;  // lanes::Near::box4, 64-byte aligned inside
+    // Per class, near_cells' items with each cell's list ordered by the signed distance of its
+    // obstacles from the cell's centre, nearest first (lanes::Near::Lists::items): a lane that
+    // collides meets its obstacle sooner. Only which obstacle is tried first changes.
+    std::vector<std::vector<std::uint16_t>> lane_near_items;
     std::vector<std::uint8_t> lane_level_ok;  // per level: the lane path can take it
     // Per level, a lanes::Query with everything but the batch filled in: the per-call set-up
     // was a sixth of narrow_passage's instructions (its calls average six configurations).
@@ -392,6 +396,27 @@ struct NativeChecker::Impl {
                p.rot.m[4] == fl.base[3] && p.pos.x == fl.base[4] && p.pos.y == fl.base[5];
     }
 
+    // The items of `cells` with each cell's list ordered by the signed distance of its
+    // obstacles from the cell's centre (lane_near_items).
+    std::vector<std::uint16_t> nearest_first(const NearCells& cells) const {
+        std::vector<std::uint16_t> items(cells.items(), cells.items() + cells.entries());
+        const std::uint32_t* n = cells.counts();
+        const std::uint32_t* start = cells.starts();
+        std::vector<std::pair<double, std::uint16_t>> order;
+        std::uint32_t c = 0;
+        for (std::uint32_t z = 0; z < n[2]; ++z)
+            for (std::uint32_t y = 0; y < n[1]; ++y)
+                for (std::uint32_t x = 0; x < n[0]; ++x, ++c) {
+                    const Vec3 p = cells.centre(x, y, z);
+                    order.clear();
+                    for (std::uint32_t j = start[c]; j < start[c + 1]; ++j)
+                        order.emplace_back(np::signed_distance(obstacles[items[j]], p), items[j]);
+                    std::sort(order.begin(), order.end());
+                    for (std::size_t j = 0; j < order.size(); ++j) items[start[c] + j] = order[j].second;
+                }
+        return items;
+    }
+
     void init_lanes(const Model& m) {
         bool ok = m.chain.links() < 64 && (linear || use_masks || !near_cells.empty());  // lanes::Model::obstacle_mode
         for (const LinkStep& st : steps) {
@@ -497,11 +522,12 @@ struct NativeChecker::Impl {
             for (int a = 0; a < 3; ++a)
                 n.lo[a] = grid0.lo()[a], n.inv[a] = grid0.inv()[a], n.limit[a] = grid0.limits()[a], n.n[a] = grid0.counts()[a];
             n.outside = static_cast<std::uint32_t>(grid0.cells());
+            lane_near_items.reserve(near_cells.size());  // pointers into each are kept
             for (std::size_t c = 0; c < near_cells.size(); ++c) {
                 lanes::Near::Lists& li = n.lists[c];
                 for (int a = 0; a < 3; ++a) li.far_lo[a] = near_cells[c].far_lo()[a], li.far_hi[a] = near_cells[c].far_hi()[a];
                 li.start = near_cells[c].starts();
-                li.items = near_cells[c].items();
+                li.items = lane_near_items.emplace_back(nearest_first(near_cells[c])).data();
             }
             lane_box4_store.assign(obstacles.size() * 8 + 8, 0.0);
             double* box4 = aligned64(lane_box4_store);

@@ -288,6 +288,15 @@ inline bool overlap(const Shape& s, const Shape& o) {
     return d2 <= r * r;
 }
 
+// The signed distance from p to the shape: its distance outside, minus its depth inside.
+inline double signed_distance(const Shape& s, Vec3 p) {
+    if (s.kind != ShapeKind::Box) return std::sqrt(point_segment_sq(p, s.a, s.b)) - s.radius;
+    const Vec3 l = to_local(s.pose, p);
+    const double q[3] = {std::fabs(l.x) - s.half.x, std::fabs(l.y) - s.half.y, std::fabs(l.z) - s.half.z};
+    double out = 0;
+    for (const double v : q) out += v > 0 ? v * v : 0.0;
+    return std::sqrt(out) + std::min(std::max({q[0], q[1], q[2]}), 0.0);
+}
 
 // Builds the world shape of a body (kind, half, radius) placed at `world`.
 [[nodiscard]] Shape make_shape(ShapeKind kind, const Pose& world, Vec3 half, double radius);

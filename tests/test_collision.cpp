@@ -57,6 +57,15 @@ Mat3 random_rotation(std::mt19937_64& rng) {
     return to_matrix({q.x / l, q.y / l, q.z / l, q.w / l});
 }
 
+// A box pose at a random place in [-2, 2]^3, turned at random.
+Pose random_pose(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(-2, 2);
+    Pose p;
+    p.pos = {u(rng), u(rng), u(rng)};
+    p.rot = random_rotation(rng);
+    return p;
+}
+
 // Reference: minimise the convex squared distance along the segment by golden-section search.
 double segment_box_reference(Vec3 a, Vec3 b, const Pose& box_pose, Vec3 h) {
     const auto f = [&](double t) { return np::point_box_sq(a + t * (b - a), box_pose, h); };
@@ -183,9 +192,7 @@ TEST_CASE("segment-box distance matches a fine search on random pairs") {
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> u(-2, 2), h(0.05, 1);
     for (int k = 0; k < 3000; ++k) {
-        Pose p;
-        p.pos = {u(rng), u(rng), u(rng)};
-        p.rot = random_rotation(rng);
+        const Pose p = random_pose(rng);
         const Vec3 half{h(rng), h(rng), h(rng)};
         const Vec3 a{u(rng), u(rng), u(rng)};
         Vec3 b{u(rng), u(rng), u(rng)};
@@ -194,6 +201,45 @@ TEST_CASE("segment-box distance matches a fine search on random pairs") {
         const double ref = segment_box_reference(a, b, p, half);
         CHECK(d <= ref + 1e-12);
         CHECK(d >= ref - 1e-9);
+    }
+}
+
+TEST_CASE("signed distance: outside as the distance, inside as minus the depth, for every kind") {
+    const np::Shape b = box({1, 0, 0}, {0.5, 0.25, 0.1});
+    CHECK(np::signed_distance(b, {1, 0, 0}) == doctest::Approx(-0.1));          // the centre: the thinnest half
+    CHECK(np::signed_distance(b, {1.4, 0, 0}) == doctest::Approx(-0.1));        // nearer the z faces still
+    CHECK(np::signed_distance(b, {1.45, 0.2, 0}) == doctest::Approx(-0.05));    // nearest the x and y faces
+    CHECK(np::signed_distance(b, {2, 0, 0}) == doctest::Approx(0.5));           // beyond a face
+    CHECK(np::signed_distance(b, {2, 1.25, 0.1}) == doctest::Approx(std::sqrt(0.5 * 0.5 + 1.0)));  // beyond an edge
+    const double s45 = std::sqrt(0.5);
+    const np::Shape turned = box({0, 0, 0}, {1, 0.1, 0.1}, to_matrix(Quat{0, 0, std::sin(kPi / 8), std::cos(kPi / 8)}));
+    CHECK(np::signed_distance(turned, {0.5 * s45, 0.5 * s45, 0}) == doctest::Approx(-0.1));  // on the turned box's axis
+    CHECK(np::signed_distance(turned, {s45, s45, 0}) == doctest::Approx(0).epsilon(1e-12));     // its end face
+    CHECK(np::signed_distance(turned, {-s45, s45, 0}) == doctest::Approx(0.9));
+    CHECK(np::signed_distance(sphere({0, 0, 1}, 0.5), {0, 0, 0}) == doctest::Approx(0.5));
+    CHECK(np::signed_distance(sphere({0, 0, 1}, 0.5), {0, 0, 1.25}) == doctest::Approx(-0.25));
+    const np::Shape c = capsule({0, 0, 0}, {2, 0, 0}, 0.3);
+    CHECK(np::signed_distance(c, {1, 1, 0}) == doctest::Approx(0.7));
+    CHECK(np::signed_distance(c, {-1, 0, 0}) == doctest::Approx(0.7));         // past an end
+    CHECK(np::signed_distance(c, {1.5, 0.1, 0}) == doctest::Approx(-0.2));
+    // On random points and boxes: |sd| is the exact distance outside, and the depth is the least
+    // distance to a face inside.
+    std::mt19937_64 rng(29);
+    std::uniform_real_distribution<double> u(-2, 2), h(0.05, 1);
+    for (int k = 0; k < 2000; ++k) {
+        const Pose p = random_pose(rng);
+        const Vec3 half{h(rng), h(rng), h(rng)};
+        const np::Shape r = np::make_shape(ShapeKind::Box, p, half, 0);
+        const Vec3 q{u(rng), u(rng), u(rng)};
+        const double d = np::signed_distance(r, q);
+        const double out2 = np::point_box_sq(q, p, half);
+        if (out2 > 0) {
+            CHECK(d == doctest::Approx(std::sqrt(out2)).epsilon(1e-12));
+        } else {
+            const Vec3 l = np::to_local(p, q);
+            const double depth = std::min({half.x - std::fabs(l.x), half.y - std::fabs(l.y), half.z - std::fabs(l.z)});
+            CHECK(d == doctest::Approx(-depth).epsilon(1e-12));
+        }
     }
 }
 
@@ -382,6 +428,12 @@ TEST_CASE("near cells list every box within the radius of a point, in increasing
     const Aabb region{{-4, all.lo.y - 0.5, all.lo.z - 0.5}, {4, all.hi.y + 0.5, all.hi.z + 0.5}};
     const NearCells near(boxes, all, region, radius, 0.15, std::size_t{1} << 20);
     REQUIRE(!near.empty());
+    // Each cell's centre lies in that cell.
+    const std::uint32_t* count = near.counts();
+    for (std::uint32_t z = 0; z < count[2]; z += 3)
+        for (std::uint32_t y = 0; y < count[1]; y += 2)
+            for (std::uint32_t x = 0; x < count[0]; ++x)
+                REQUIRE(near.cell_of(near.centre(x, y, z)) == (z * count[1] + y) * count[0] + x);
     const auto distance = [](const Aabb& b, Vec3 p) {
         const double dx = std::max({b.lo.x - p.x, p.x - b.hi.x, 0.0}), dy = std::max({b.lo.y - p.y, p.y - b.hi.y, 0.0});
         const double dz = std::max({b.lo.z - p.z, p.z - b.hi.z, 0.0});
