@@ -183,11 +183,10 @@ public:
     [[nodiscard]] const std::uint32_t* counts() const { return n_; }
     [[nodiscard]] const std::uint32_t* starts() const { return start_.data(); }
     [[nodiscard]] const std::uint16_t* items() const { return items_.data(); }
-    // The centre of cell (x, y, z), computed as the lane path computes it: lo + (i + 0.5) side.
+    // The centre of cell (x, y, z) (its index is (z * counts()[1] + y) * counts()[0] + x).
     [[nodiscard]] Vec3 centre(std::uint32_t x, std::uint32_t y, std::uint32_t z) const {
         return {lo_[0] + (x + 0.5) * side_[0], lo_[1] + (y + 0.5) * side_[1], lo_[2] + (z + 0.5) * side_[2]};
     }
-    [[nodiscard]] const double* sides() const { return side_; }
     [[nodiscard]] const double* far_lo() const { return far_lo_; }
     [[nodiscard]] const double* far_hi() const { return far_hi_; }
 
