@@ -12,6 +12,7 @@ add_library(qs_engine STATIC
   kinematics.cpp
   narrowphase.cpp
   broadphase.cpp
+  self_pairs.cpp
   collision.cpp
   collision_lanes_sse2.cpp
   grown_model.cpp

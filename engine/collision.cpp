@@ -6,11 +6,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <vector>
 
 #include "engine/broadphase.hpp"
 #include "engine/kinematics.hpp"
 #include "engine/narrowphase.hpp"
+#include "engine/self_pairs.hpp"
 
 namespace qs {
 
@@ -43,6 +45,14 @@ constexpr std::size_t kMaskObstacles = 64;
 constexpr std::size_t kBallObstacles = 24;
 
 constexpr std::uint32_t kNone = 0xffffffffu;
+
+// Self pairs (init_pairs): the clearance a proof of "apart" must keep everywhere (far above the
+// rounding of the kinematics and of the exact test), the boxes of joint angles one proof may
+// split (the proofs that succeed on the bundled robots take 100 to 6,100), and the kinematic
+// steps all proofs together may take (~50 ms).
+constexpr double kApartTolerance = 1e-6;
+constexpr std::size_t kApartNodes = 8192;
+constexpr std::size_t kApartWork = std::size_t{1} << 21;
 
 // NearCells (init_near): cell side per body ball radius, and at most this many cells.
 constexpr double kNearCellPerRadius = 0.5;
@@ -95,6 +105,12 @@ struct NativeChecker::Impl {
     // in runs of nearby configurations. It changes only the order of the tests, never the verdict.
     // (The same for obstacle hits cost more than it saved: the body had to be placed twice.)
     std::uint32_t last_pair = kNone;
+    // The self pairs the checker tests: Model::self_pairs less those proven apart for every joint
+    // angle within the limits (init_pairs), level l's at [pairs_begin[l], pairs_end[l]) of
+    // *tested_pairs (`pairs`, or the model's own when none was proven).
+    SelfPairs pairs;
+    const SelfPairs* tested_pairs = nullptr;
+    std::vector<std::uint32_t> pairs_begin, pairs_end;
     // Per level, read on every query: whether it takes the planar path (planar_path) and where
     // its joint coordinates start (joint_offset).
     static constexpr std::uint8_t kPlanarNever = 0, kPlanarAlways = 1, kPlanarIfFlatBase = 2;
@@ -226,8 +242,46 @@ struct NativeChecker::Impl {
             reach.push_back(std::move(r));
         }
         if (!linear && !use_masks && !planar) init_near(m, boxes);
+        init_pairs(m);
         init_first_link(m);
         init_lanes(m);
+    }
+
+    // `pairs`: each level's self pairs but those that prove_apart (self_pairs.hpp) shows can
+    // never touch within the joint limits (configurations beyond them are outside the model; the
+    // planner's samples, steps and shortcuts stay within). On spatial_snake.qs it takes all six
+    // of the full robot's, which no sample had ever hit and whose tests cost ~9% of a query. The
+    // proofs share a budget of kinematic steps (long chains have many pairs, each over many
+    // links); past it the pairs stay. With none proven, the model's own pairs are used, uncopied.
+    void init_pairs(const Model& m) {
+        std::map<std::pair<std::uint32_t, std::uint32_t>, bool> apart;  // levels share pairs
+        std::size_t work = 0;
+        bool any = false;
+        const auto proven = [&](std::uint32_t a, std::uint32_t b) {
+            if (const auto at = apart.find({a, b}); at != apart.end()) return at->second;
+            if (work >= kApartWork) return false;
+            const std::size_t fa = m.bodies.frame[a], fb = m.bodies.frame[b];
+            const std::size_t span = std::max<std::size_t>(1, fa > fb ? fa - fb : fb - fa);
+            const ApartProof p = prove_apart(m, steps, a, b, kApartTolerance, std::min(kApartNodes, (kApartWork - work) / span + 1));
+            work += p.nodes * span;
+            any = any || p.apart;
+            return apart[{a, b}] = p.apart;
+        };
+        std::vector<std::uint8_t> keep(m.self_pairs.a.size(), 1);
+        for (const Level& l : m.levels)
+            for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k) keep[k] = !proven(m.self_pairs.a[k], m.self_pairs.b[k]);
+        if (!any) {
+            tested_pairs = &m.self_pairs;
+            for (const Level& l : m.levels) pairs_begin.push_back(l.pair_begin), pairs_end.push_back(l.pair_end);
+            return;
+        }
+        for (const Level& l : m.levels) {
+            pairs_begin.push_back(static_cast<std::uint32_t>(pairs.a.size()));
+            for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
+                if (keep[k]) pairs.a.push_back(m.self_pairs.a[k]), pairs.b.push_back(m.self_pairs.b[k]);
+            pairs_end.push_back(static_cast<std::uint32_t>(pairs.a.size()));
+        }
+        tested_pairs = &pairs;
     }
 
     // The centre of body i's bounding ball (its radius: body_centre_radius): a capsule's segment
@@ -506,7 +560,7 @@ struct NativeChecker::Impl {
         lm.olx = olx.data(), lm.oly = oly.data(), lm.olz = olz.data();
         lm.ohx = ohx.data(), lm.ohy = ohy.data(), lm.ohz = ohz.data();
         lm.boxes = linear ? boxes_out : nullptr;
-        lm.pair_a = m.self_pairs.a.data(), lm.pair_b = m.self_pairs.b.data();
+        lm.pair_a = tested_pairs->a.data(), lm.pair_b = tested_pairs->b.data();
         lm.world_planar = planar;
         lm.ball = ball;
         lm.obstacle_mode = linear ? 0 : use_masks ? 1 : 2;
@@ -543,20 +597,23 @@ struct NativeChecker::Impl {
         lm.segment_box_rest = &lane_segment_box_rest;
         lane_pending_index.resize(lanes::kSieveChunk);
         lane_pair_scratch.reserve(m.levels.size());  // Query::pair_scratch points into each
-        for (const Level& l : m.levels) {
+        const SelfPairs& p = *tested_pairs;
+        for (std::size_t li = 0; li < m.levels.size(); ++li) {
+            const Level& l = m.levels[li];
+            const std::uint32_t pair_begin = pairs_begin[li], pair_end = pairs_end[li];
             bool level_ok = ok && l.body_begin <= l.body_end;
-            for (std::uint32_t k = l.pair_begin; k < l.pair_end; ++k)
-                level_ok = level_ok && m.self_pairs.a[k] >= l.body_begin && m.self_pairs.a[k] < l.body_end &&
-                           m.self_pairs.b[k] >= l.body_begin && m.self_pairs.b[k] < l.body_end;
+            for (std::uint32_t k = pair_begin; k < pair_end; ++k)
+                level_ok = level_ok && p.a[k] >= l.body_begin && p.a[k] < l.body_end && p.b[k] >= l.body_begin &&
+                           p.b[k] < l.body_end;
             for (std::uint32_t i = l.body_begin; i < l.body_end; ++i) level_ok = level_ok && b.frame[i] <= l.links;
             lane_level_ok.push_back(level_ok);
             lanes::Query lq{};
             lq.base = static_cast<std::uint8_t>(l.base);
             lq.body_begin = l.body_begin, lq.body_end = l.body_end;
-            lq.pair_begin = l.pair_begin, lq.pair_end = l.pair_end;
+            lq.pair_begin = pair_begin, lq.pair_end = pair_end;
             std::vector<std::uint32_t> at;
-            for (std::uint32_t k = l.pair_begin; k < l.pair_end && level_ok; ++k)
-                for (const std::uint32_t i : {m.self_pairs.a[k], m.self_pairs.b[k]})
+            for (std::uint32_t k = pair_begin; k < pair_end && level_ok; ++k)
+                for (const std::uint32_t i : {p.a[k], p.b[k]})
                     at.push_back(static_cast<std::uint32_t>((i - l.body_begin) * lanes::kPerBody));
             lane_pair_scratch.push_back(std::move(at));
             lq.pair_scratch = lane_pair_scratch.back().data();
@@ -870,7 +927,8 @@ struct NativeChecker::Impl {
         }
         const double* r = reach[level_index].data();
         const std::uint32_t begin = level.body_begin, end = level.body_end;
-        const bool has_pairs = level.pair_begin < level.pair_end;
+        const std::uint32_t pair_begin = pairs_begin[level_index], pair_end = pairs_end[level_index];
+        const bool has_pairs = pair_begin < pair_end;
         bool clear = obstacles.empty();
         if (ball && !clear) {
             const Vec3 at = base_position(chain, level.base, q);
@@ -926,14 +984,14 @@ struct NativeChecker::Impl {
                 return true;
             }
         }
-        const SelfPairs& p = m.self_pairs;
+        const SelfPairs& p = *tested_pairs;
         if constexpr (!kWantContact) {
-            if (last_pair >= level.pair_begin && last_pair < level.pair_end) {
+            if (last_pair >= pair_begin && last_pair < pair_end) {
                 const std::uint32_t a = p.a[last_pair], b = p.b[last_pair];
                 if (overlaps(body_box[a], body_box[b]) && np::overlap(body[a], body[b])) return true;
             }
         }
-        for (std::uint32_t k = level.pair_begin; k < level.pair_end; ++k) {
+        for (std::uint32_t k = pair_begin; k < pair_end; ++k) {
             const std::uint32_t a = p.a[k], b = p.b[k];
             if (overlaps(body_box[a], body_box[b]) && np::overlap(body[a], body[b])) {
                 if constexpr (kWantContact) *contact = {true, a, b};

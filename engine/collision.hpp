@@ -31,7 +31,9 @@ public:
     // Batches of two or more configurations go through the lane path (scenes of at most 64
     // obstacles, and spatial scenes whose NearCells fit) of default_simd(), collisions()'s of
     // default_simd_every(): the same verdicts as the scalar path, several configurations per
-    // instruction.
+    // instruction. Self pairs that can never touch with every joint within its limits
+    // (engine/self_pairs.hpp) are proven so here and not tested: the verdicts are those of the
+    // model's configurations, whose joints stay within their limits.
     explicit NativeChecker(const Model& model);
     ~NativeChecker();
     NativeChecker(NativeChecker&&) noexcept;
