@@ -22,7 +22,7 @@ namespace qs {
 
 struct ApartProof {
     bool apart = false;       // proven: never within `tolerance` of contact
-    std::size_t nodes = 0;    // boxes of joint angles visited
+    std::size_t nodes = 0;    // joint angle sets evaluated (64 random ones, then a box's centre each)
 };
 
 // Whether bodies a and b of `m` stay apart for every joint angle within the chain's limits
