@@ -32,6 +32,7 @@ Expected<Model, Diagnostics> Checker::run(std::string_view path, std::string_vie
     model_.problem.start_at = locate(start_at_);
     model_.problem.goal_at = locate(goal_at_);
     for (const Let& l : lets_) model_.constants.push_back({std::string(l.name), l.value});
+    if (options_.warnings) *options_.warnings = resolve_warnings(files_, sink_);
     return std::move(model_);
 }
 

@@ -267,8 +267,12 @@ void Checker::fill_bounds(Level& l) const {
                 for (int i = 0; i < 4; ++i) push(-1, 1);
             break;
     }
+    l.continuous.clear();
     for (std::size_t j = 0; j < l.links; ++j)
-        if (ch.joint_kind[j] != JointKind::Fixed) push(ch.joint_lower[j], ch.joint_upper[j]);
+        if (ch.joint_kind[j] != JointKind::Fixed) {
+            push(ch.joint_lower[j], ch.joint_upper[j]);
+            l.continuous.push_back(ch.joint_kind[j] == JointKind::Continuous ? 1 : 0);
+        }
 }
 
 bool Checker::build_levels() {

@@ -191,6 +191,14 @@ bool Checker::joint(Cursor& c, NodeId word, LinkDesc& l) {
     }
     l.lower = (*lim)[0];
     l.upper = (*lim)[1];
+    // One whole turn between the stops is what a joint that turns freely looks like when written
+    // as revolute; it is planned as written (its stops are real, the path never crosses them),
+    // and the warning says how to get the other meaning. Wider spans (two turns) are deliberate.
+    if (std::abs((l.upper - l.lower) - 2 * kPi) < 1e-3)
+        warning(t.span(ln), "revolute joint limits (" + fmt(l.lower) + ", " + fmt(l.upper) +
+                                ") span one whole turn: the joint has a stop there and never turns through it",
+                "if the joint turns freely, write `joint continuous` (its angle wraps around); a `revolute` "
+                "joint keeps its stops whatever its limits span");
     return true;
 }
 

@@ -218,6 +218,7 @@ private:
     static bool has_error(const Tree& t, NodeId stmt);
 
     void error(Span s, std::string message, std::string help = {}) { sink_.error(s, std::move(message), std::move(help)); }
+    void warning(Span s, std::string message, std::string help = {}) { sink_.warning(s, std::move(message), std::move(help)); }
 
     // Where a span is written, for diagnostics raised after compilation (a start in collision).
     SourceLocation locate(Span s) const {

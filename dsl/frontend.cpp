@@ -28,8 +28,9 @@ Expected<Model, Diagnostics> compile_source(std::string_view path, std::string_v
 std::string render(const Diagnostics& diagnostics) {
     std::string out;
     for (const Diagnostic& d : diagnostics) {
+        const char* what = d.warning ? ": warning: " : ": error: ";
         if (d.line > 0) {
-            out += d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + ": error: " + d.message + "\n";
+            out += d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.column) + what + d.message + "\n";
             // Long lines show a window around the span.
             std::string_view line = d.line_text;
             std::size_t col = static_cast<std::size_t>(std::max(1, d.column) - 1);
@@ -53,7 +54,7 @@ std::string render(const Diagnostics& diagnostics) {
             out.append(len, '^');
             out += '\n';
         } else {
-            out += (d.file.empty() ? std::string("qsplan") : d.file) + ": error: " + d.message + "\n";
+            out += (d.file.empty() ? std::string("qsplan") : d.file) + what + d.message + "\n";
         }
         if (!d.help.empty()) out += "  help: " + d.help + "\n";
     }

@@ -16,18 +16,22 @@ struct Override {
     double value = 0;
 };
 
-struct CompileOptions {
-    std::vector<Override> overrides;
-};
-
-// One error. `line` and `column` are 1-based (columns count bytes); `length` is the span's width
-// on that line (at least 1). `help` may be empty. `line_text` is the source line without its '\n'.
+// One error or warning. `line` and `column` are 1-based (columns count bytes); `length` is the
+// span's width on that line (at least 1). `help` may be empty. `line_text` is the source line
+// without its '\n'.
 struct Diagnostic {
     std::string file;
     int line = 0, column = 0, length = 0;
     std::string message, help, line_text;
+    bool warning = false;  // a warning: the file compiles, but likely does not say what was meant
 };
 using Diagnostics = std::vector<Diagnostic>;
+
+struct CompileOptions {
+    std::vector<Override> overrides;
+    // When set, receives the warnings of a compile that succeeds (replacing its contents).
+    Diagnostics* warnings = nullptr;
+};
 
 [[nodiscard]] Expected<Model, Diagnostics> compile_file(const std::string& path,
                                                         const CompileOptions& options = {});
@@ -36,7 +40,8 @@ using Diagnostics = std::vector<Diagnostic>;
                                                           std::string_view text,
                                                           const CompileOptions& options = {});
 
-// "file:line:col: error: msg\n  the line\n  ^^^ caret under the span\n  help: ...\n" per diagnostic.
+// "file:line:col: error: msg\n  the line\n  ^^^ caret under the span\n  help: ...\n" per diagnostic
+// ("warning:" for a warning).
 [[nodiscard]] std::string render(const Diagnostics& diagnostics);
 
 // Parses "NAME=VALUE" (VALUE a finite number, e.g. "alpha=0.12"); the error says what is wrong.

@@ -13,18 +13,26 @@ void DiagSink::error(Span span, std::string message, std::string help) {
     list_.push_back({span, std::move(message), std::move(help)});
 }
 
-Diagnostics resolve(const std::deque<SourceFile>& files, const DiagSink& sink) {
+void DiagSink::warning(Span span, std::string message, std::string help) {
+    if (warnings_.size() >= kMaxErrors) return;
+    warnings_.push_back({span, std::move(message), std::move(help)});
+}
+
+namespace {
+
+Diagnostics resolve_list(const std::deque<SourceFile>& files, const std::vector<RawDiagnostic>& list, bool warning) {
     Diagnostics out;
-    out.reserve(sink.list().size() + 1);
+    out.reserve(list.size() + 1);
     // In source order: the checker visits blocks after the parser has seen the whole file.
     std::vector<const RawDiagnostic*> order;
-    for (const RawDiagnostic& raw : sink.list()) order.push_back(&raw);
+    for (const RawDiagnostic& raw : list) order.push_back(&raw);
     std::stable_sort(order.begin(), order.end(), [](const RawDiagnostic* a, const RawDiagnostic* b) {
         return a->span.file != b->span.file ? a->span.file < b->span.file : a->span.begin < b->span.begin;
     });
     for (const RawDiagnostic* rp : order) {
         const RawDiagnostic& raw = *rp;
         Diagnostic d;
+        d.warning = warning;
         d.message = raw.message;
         d.help = raw.help;
         if (raw.span.file >= files.size()) {  // command-line diagnostics carry no file
@@ -52,6 +60,13 @@ Diagnostics resolve(const std::deque<SourceFile>& files, const DiagSink& sink) {
         d.line_text = std::string(line);
         out.push_back(std::move(d));
     }
+    return out;
+}
+
+}  // namespace
+
+Diagnostics resolve(const std::deque<SourceFile>& files, const DiagSink& sink) {
+    Diagnostics out = resolve_list(files, sink.list(), false);
     if (sink.capped() || sink.count() >= kMaxErrors) {
         Diagnostic d;
         d.file = out.empty() ? std::string() : out.back().file;
@@ -59,6 +74,10 @@ Diagnostics resolve(const std::deque<SourceFile>& files, const DiagSink& sink) {
         out.push_back(std::move(d));
     }
     return out;
+}
+
+Diagnostics resolve_warnings(const std::deque<SourceFile>& files, const DiagSink& sink) {
+    return resolve_list(files, sink.warnings(), true);
 }
 
 std::string quote(std::string_view text) {

@@ -37,9 +37,13 @@ struct RawDiagnostic {
 };
 
 // Collects errors up to kMaxErrors; past the cap it records one closing note and drops the rest.
+// Warnings go to a list of their own (as many again at most): they never fail a compile, so
+// count() and empty() speak of errors only.
 class DiagSink {
 public:
     void error(Span span, std::string message, std::string help = {});
+    void warning(Span span, std::string message, std::string help = {});
+    [[nodiscard]] const std::vector<RawDiagnostic>& warnings() const { return warnings_; }
     [[nodiscard]] bool full() const { return list_.size() >= kMaxErrors; }
     [[nodiscard]] bool empty() const { return list_.empty(); }
     [[nodiscard]] std::size_t count() const { return list_.size(); }
@@ -47,13 +51,15 @@ public:
     [[nodiscard]] bool capped() const { return capped_; }
 
 private:
-    std::vector<RawDiagnostic> list_;
+    std::vector<RawDiagnostic> list_, warnings_;
     bool capped_ = false;
 };
 
 // Turns raw diagnostics into rendered-ready ones (line, column, source line).
 // Files live in a deque so that views into their text stay valid while includes are added.
 [[nodiscard]] Diagnostics resolve(const std::deque<SourceFile>& files, const DiagSink& sink);
+// The sink's warnings, resolved the same way (Diagnostic::warning set).
+[[nodiscard]] Diagnostics resolve_warnings(const std::deque<SourceFile>& files, const DiagSink& sink);
 
 inline constexpr std::uint32_t kCommandLine = 0xffffffffu;  // Span::file of --set diagnostics
 

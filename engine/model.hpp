@@ -94,6 +94,10 @@ struct Level {
     std::uint32_t body_begin = 0, body_end = 0;  // this level's bodies in Model::bodies
     std::uint32_t pair_begin = 0, pair_end = 0;  // its self-collision pairs in Model::self_pairs
     std::vector<double> lower, upper;  // per storage coordinate (quaternion parts: -1, 1)
+    // Per joint coordinate (joint_dofs entries, or none for a level without continuous joints):
+    // 1 for a continuous joint, whose angle wraps around the circle; 0 for a revolute joint,
+    // which never wraps, even when its limits span a whole turn or more (its stops are real).
+    std::vector<std::uint8_t> continuous;
     bool full = false;                 // the whole robot
 };
 

@@ -38,9 +38,9 @@
 // rejects nearly all the others.
 //
 // Rounding: the bounds are sums of non-negative terms, each computed to a few ulps, so they exceed
-// their exact values by a relative 1e-15 at most. qs::distance's acos is ill-conditioned at 0: an
-// error e in |q.p| (a few ulps, more when stored quaternions are not exactly unit) moves the
-// angle by up to sqrt(2e). A box or node is therefore rejected only when its bound exceeds the
+// their exact values by a relative 1e-15 at most. The chord bound sqrt(2 - 2|q.p|) is
+// ill-conditioned at 0: an error e in |q.p| (a few ulps, more when stored quaternions are not
+// exactly unit) moves it by up to sqrt(2e), while qs::distance's quat_angle is exact there. A box or node is therefore rejected only when its bound exceeds the
 // best distance by a relative 1e-12 plus an absolute margin: 1e-9 (1 + extent), and 1e-5 per
 // quaternion block, which covers quaternions whose norm is within 2.5e-11 of 1. The margin only
 // makes pruning more conservative; the answer is always chosen by qs::distance's value.
@@ -216,7 +216,7 @@ struct Kernel {
         double total = 0;
         if constexpr (P > 0) total = std::sqrt(sp);
         if constexpr (R == 1) total += s.w_rot * std::sqrt(rot);
-        if constexpr (R == 2) total += s.w_rot * (rot >= 1.0 ? 0.0 : std::acos(rot));
+        if constexpr (R == 2) total += s.w_rot * quat_angle(q + kRot, p + kRot);
         if (s.has_joints) total += std::sqrt(sj);
         return total;
     }

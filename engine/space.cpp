@@ -51,6 +51,7 @@ std::string space_name(const Level& level) {
 
 Metric metric_for(const Level& level) {
     assert(level.lower.size() == level.stride && level.upper.size() == level.stride);
+    assert(level.continuous.empty() || level.continuous.size() == level.joint_dofs);
     Metric m;
     std::size_t c = 0;
     const auto linear = [&](std::size_t n) {
@@ -74,9 +75,8 @@ Metric metric_for(const Level& level) {
     if (level.joint_dofs > 0) {
         add_block(m, 1, false);
         for (std::size_t j = 0; j < level.joint_dofs; ++j, ++c) {
-            // Joint limits that span the whole circle belong to continuous joints: they wrap.
-            const bool wraps = level.upper[c] - level.lower[c] >= 2 * kPi - 1e-12 &&
-                               level.lower[c] <= -kPi + 1e-12;
+            // Only continuous joints wrap: a revolute joint's limits are stops, whatever they span.
+            const bool wraps = !level.continuous.empty() && level.continuous[j] != 0;
             add_coord(m, wraps ? CoordKind::Wrapped : CoordKind::Linear, level.lower[c], level.upper[c]);
         }
     }
@@ -113,8 +113,7 @@ double distance(const Metric& m, const double* a, const double* b) {
     while (i < n) {
         const std::uint8_t blk = m.block[i];
         if (m.block_is_quat[blk]) {
-            const double d = std::fabs(a[i] * b[i] + a[i + 1] * b[i + 1] + a[i + 2] * b[i + 2] + a[i + 3] * b[i + 3]);
-            total += m.block_weight[blk] * (d >= 1.0 ? 0.0 : std::acos(d));
+            total += m.block_weight[blk] * quat_angle(a + i, b + i);
             i += 4;
             continue;
         }

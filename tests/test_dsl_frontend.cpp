@@ -437,3 +437,42 @@ TEST_CASE("an included file cannot include itself") {
     REQUIRE_FALSE(m.has_value());
     CHECK(m.error()[0].message.find("include cycle") != std::string::npos);
 }
+
+TEST_CASE("a revolute joint spanning one whole turn compiles as written, with a warning and the fix") {
+    const auto arm_with = [](const std::string& joint) {
+        return "world plane { bounds (-9, -9) (9, 9) }\nrobot arm {\n  base fixed { at (0, 0) }\n"
+               "  link l1 { joint " + joint + " body capsule 0.5 radius 0.05 next 0.5 }\n"
+               "  link l2 { joint revolute (-1, 1) body capsule 0.5 radius 0.05 }\n}\n"
+               "problem {\n  start (0, 0)\n  goal (1, 0)\n}\n";
+    };
+    qs::Diagnostics warnings;
+    qs::CompileOptions o;
+    o.warnings = &warnings;
+    for (const char* limits : {"(-180 deg, 180 deg)", "(-3.141593 rad, 3.141593 rad)", "(0, 360 deg)"}) {
+        INFO(limits);
+        const qs::Model m = must_compile(arm_with(std::string("revolute ") + limits), o);
+        CHECK(m.chain.joint_kind[0] == qs::JointKind::Revolute);
+        CHECK(m.full_level().continuous == std::vector<std::uint8_t>{0, 0});
+        REQUIRE(warnings.size() == 1);
+        CHECK(warnings[0].warning);
+        CHECK(warnings[0].line == 4);
+        CHECK(warnings[0].column == 28);  // the limits
+        CHECK(warnings[0].message.find("one whole turn") != std::string::npos);
+        CHECK(warnings[0].help.find("joint continuous") != std::string::npos);
+        const std::string shown = qs::render(warnings);
+        CHECK(shown.find("test.qs:4:28: warning: revolute joint limits") == 0);
+        CHECK(shown.find("^") != std::string::npos);
+    }
+    // A continuous joint wraps; two turns between stops are deliberate: no warning for either.
+    for (const char* joint : {"continuous", "revolute (-360 deg, 360 deg)", "revolute (-179 deg, 179 deg)"}) {
+        INFO(joint);
+        const qs::Model m = must_compile(arm_with(joint), o);
+        CHECK(warnings.empty());
+        const bool continuous = std::string(joint) == "continuous";
+        CHECK(m.full_level().continuous == std::vector<std::uint8_t>{static_cast<std::uint8_t>(continuous), 0});
+    }
+    // Warnings never fail a compile and never hide an error.
+    const qs::Diagnostics errors = must_fail(arm_with("revolute (-180 deg, 180 deg)") + "bogus\n", o);
+    CHECK_FALSE(errors.empty());
+    CHECK_FALSE(errors[0].warning);
+}

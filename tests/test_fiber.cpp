@@ -306,3 +306,63 @@ TEST_CASE("setting value names: fiber bases and extension") {
     CHECK(std::string(qs::to_string(qs::Extend::Whole)) == "whole");
     CHECK(std::string(qs::to_string(qs::Extend::Partial)) == "partial");
 }
+
+TEST_CASE("quaternion distance: exactly 0 for a rotation with itself, accurate at small angles") {
+    // Unit quaternions from roll, pitch, yaw often have q . q an ulp or two below 1, where
+    // acos(q . q) is 1.5e-8 or more: far above the planner's 1e-9 goal tolerance.
+    qs::Rng rng(11);
+    int below_one = 0;
+    for (int i = 0; i < 2000; ++i) {
+        const qs::Quat q = qs::quat_from_rpy(rng.uniform(-kPi, kPi), rng.uniform(-kPi / 2, kPi / 2), rng.uniform(-kPi, kPi));
+        const double a[4] = {q.x, q.y, q.z, q.w}, neg[4] = {-q.x, -q.y, -q.z, -q.w};
+        below_one += a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3] < 1.0;
+        CHECK(qs::quat_angle(a, a) == 0.0);
+        CHECK(qs::quat_angle(a, neg) == 0.0);
+        // A turn by 2 phi about x: the distance (half the turn) is phi, to a relative 1e-12.
+        const double phi = std::pow(10.0, -1 - 9 * rng.uniform01());
+        const qs::Quat t = qs::quat_from_rpy(2 * phi, 0, 0);
+        const double c[4] = {q.w * t.x + q.x * t.w + q.y * t.z - q.z * t.y, q.w * t.y - q.x * t.z + q.y * t.w + q.z * t.x,
+                             q.w * t.z + q.x * t.y - q.y * t.x + q.z * t.w, q.w * t.w - q.x * t.x - q.y * t.y - q.z * t.z};
+        CHECK(qs::quat_angle(a, c) == doctest::Approx(phi).epsilon(1e-9));
+    }
+    CHECK(below_one > 100);  // the case that broke the goal test is common, not contrived
+    // Far apart: the same value as acos |a . b|.
+    const double x[4] = {1, 0, 0, 0}, y[4] = {std::sqrt(0.5), std::sqrt(0.5), 0, 0}, z[4] = {0, 0, 0, 1};
+    CHECK(qs::quat_angle(x, y) == doctest::Approx(kPi / 4).epsilon(1e-15));
+    CHECK(qs::quat_angle(x, z) == doctest::Approx(kPi / 2).epsilon(1e-15));
+}
+
+TEST_CASE("only continuous joints wrap: a revolute joint's full turn keeps its stops") {
+    qs::Level l;
+    l.joint_dofs = 3;
+    l.stride = 3;
+    l.lower = {-kPi, -2 * kPi, -kPi};
+    l.upper = {kPi, 2 * kPi, kPi};
+    l.continuous = {0, 0, 1};
+    const qs::Metric m = qs::metric_for(l);
+    CHECK(m.kind[0] == qs::CoordKind::Linear);
+    CHECK(m.kind[1] == qs::CoordKind::Linear);
+    CHECK(m.kind[2] == qs::CoordKind::Wrapped);
+    // From 170 to -170 degrees: the revolute joints go the long way through 0, the continuous one
+    // the short way through 180.
+    const double a[3] = {170 * kPi / 180, 170 * kPi / 180, 170 * kPi / 180};
+    const double b[3] = {-170 * kPi / 180, -170 * kPi / 180, -170 * kPi / 180};
+    double mid[3];
+    qs::interpolate(m, a, b, 0.5, mid);
+    CHECK(mid[0] == doctest::Approx(0).epsilon(1e-12));
+    CHECK(mid[1] == doctest::Approx(0).epsilon(1e-12));
+    CHECK(std::fabs(mid[2]) == doctest::Approx(kPi).epsilon(1e-12));
+    // Samples of the revolute joints stay within their limits, two turns included.
+    qs::Rng rng(3);
+    double lo1 = 0, hi1 = 0;
+    for (int i = 0; i < 4000; ++i) {
+        double q[3];
+        qs::sample_uniform(m, rng, q);
+        REQUIRE(q[1] >= -2 * kPi);
+        REQUIRE(q[1] <= 2 * kPi);
+        lo1 = std::min(lo1, q[1]);
+        hi1 = std::max(hi1, q[1]);
+    }
+    CHECK(lo1 < -1.9 * kPi);  // the second turn is used, not folded onto the first
+    CHECK(hi1 > 1.9 * kPi);
+}

@@ -38,8 +38,10 @@ qs::Level make_level(qs::BaseMode base, std::vector<double> joint_lo, std::vecto
 
 qs::Metric r8() { return qs::metric_for(make_level(qs::BaseMode::None, std::vector<double>(8, -3), std::vector<double>(8, 3))); }
 qs::Metric wrapped_joints() {
-    // Two continuous joints (full circle from -pi: wrapped) between two revolute ones.
-    return qs::metric_for(make_level(qs::BaseMode::None, {-2, -kPi, -kPi, -1}, {2, kPi, kPi, 1}));
+    // Two continuous joints (wrapped) between two revolute ones.
+    qs::Level l = make_level(qs::BaseMode::None, {-2, -kPi, -kPi, -1}, {2, kPi, kPi, 1});
+    l.continuous = {0, 1, 1, 0};
+    return qs::metric_for(l);
 }
 qs::Metric se2_r4() { return qs::metric_for(make_level(qs::BaseMode::SE2, std::vector<double>(4, -2), std::vector<double>(4, 2))); }
 qs::Metric se3_r4() { return qs::metric_for(make_level(qs::BaseMode::SE3, std::vector<double>(4, -2), std::vector<double>(4, 2))); }

@@ -166,6 +166,7 @@ TEST_CASE("wrapped joints at the seam") {
     l.joint_dofs = 4;
     l.lower = {-2, -kPi, -kPi, -1};
     l.upper = {2, kPi, kPi, 1};
+    l.continuous = {0, 1, 1, 0};
     l.stride = 4;
     const qs::Metric m = qs::metric_for(l);
     qs::Rng rng(24);

@@ -213,7 +213,9 @@ TEST_CASE("levels and sequences OMPL cannot express are rejected with a reason")
     Model arm = toy::planar_arm(3, 0.5, 0.05, 2.0, {2});
     Level& full = arm.levels.back();
     full.lower[2] = -kPi;
-    full.upper[2] = kPi;  // a whole-circle range: qsplan wraps it, OMPL's R^n cannot
+    full.upper[2] = kPi;  // a revolute joint with a whole turn between its stops: R^n holds it
+    CHECK(ompl_bridge::make_space(arm, full).has_value());
+    full.continuous = {0, 0, 1};  // a continuous joint: qsplan wraps it, OMPL's R^n cannot
     auto space = ompl_bridge::make_space(arm, full);
     REQUIRE_FALSE(space.has_value());
     CHECK(space.error().find("l3") != std::string::npos);

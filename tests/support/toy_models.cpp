@@ -103,8 +103,12 @@ void fill_level(Model& m, Level& l) {
         if (l.base == BaseMode::SE3)
             for (int i = 0; i < 4; ++i) push(-1, 1);
     }
+    l.continuous.clear();
     for (std::uint16_t j = 0; j < l.links; ++j)
-        if (c.joint_kind[j] != JointKind::Fixed) push(c.joint_lower[j], c.joint_upper[j]);
+        if (c.joint_kind[j] != JointKind::Fixed) {
+            push(c.joint_lower[j], c.joint_upper[j]);
+            l.continuous.push_back(c.joint_kind[j] == JointKind::Continuous ? 1 : 0);
+        }
 }
 
 BaseMode full_base(const Model& m) {

@@ -101,13 +101,13 @@ T* base_of(const Level& level, ob::State* s) {
 }  // namespace
 
 Expected<ob::StateSpacePtr, std::string> make_space(const Model& model, const Level& level) {
-    // qsplan wraps a joint coordinate whose range is the whole circle; OMPL's R^n would not.
+    // qsplan wraps a continuous joint's coordinate; OMPL's R^n would not.
     const Metric metric = metric_for(level);
     const std::size_t first = base_stride(level.base);
     for (std::size_t j = 0; j < level.joint_dofs; ++j)
         if (metric.kind[first + j] == CoordKind::Wrapped)
             return fail("level " + level.name + ": the joint of link " + joint_name(model, j) +
-                        " is continuous (or spans the whole circle); OMPL 1.5's quotient-space "
+                        " is continuous; OMPL 1.5's quotient-space "
                         "projections cannot express SO(2) inside R^n, so the OMPL comparison "
                         "supports only bounded revolute joints");
 

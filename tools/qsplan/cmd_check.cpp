@@ -127,11 +127,14 @@ int check(Args args) {
         std::fputs("usage: qsplan check FILE.qs [--set NAME=VALUE]...\n", stderr);
         return 2;
     }
+    Diagnostics warnings;
+    options.warnings = &warnings;
     auto model = compile_file(file, options);
     if (!model) {
         std::fputs(render(model.error()).c_str(), stderr);
         return 2;
     }
+    std::fputs(render(warnings).c_str(), stderr);
     std::fputs(summary(*model).c_str(), stdout);
     return 0;
 }

@@ -211,11 +211,14 @@ int plan(Args args) {
     const std::atomic<bool>& g_stop = install_interrupt_handlers();
     CompileOptions options;
     options.overrides = a.overrides;
+    Diagnostics warnings;
+    options.warnings = &warnings;
     auto compiled = compile_file(a.file, options);
     if (!compiled) {
         std::fputs(render(compiled.error()).c_str(), stderr);
         return 2;
     }
+    std::fputs(render(warnings).c_str(), stderr);
     const Model& model = *compiled;
     Settings st = model.problem.settings;
     if (a.seed) st.seed = *a.seed;
