@@ -1,6 +1,7 @@
 # The engine: flat model, kinematics, collision, trees, neighbours, QRRT, paths.
 add_library(qs_engine STATIC
   space.cpp
+  sweep.cpp
   fiber.cpp
   fiber_base.cpp
   path.cpp

@@ -1,8 +1,11 @@
 #pragma once
 // Edge validation. An edge a -> b of a level is valid when the states interpolate(a, b, i / n),
 // i = 1..n, are free, with n = max(1, ceil(distance(a, b) / step)) and step = resolution x the
-// level's extent. `a` is known valid. `qsplan verify` checks exactly the same states at the fine
-// resolution, so an edge accepted here at the fine resolution by the same checker verifies.
+// level's extent. `a` is known valid. The fine check of returned paths also bounds the motion in
+// the world: n is at least ceil(sweep(a, b) / max_move) (engine/sweep.hpp), so that no point of
+// any body moves more than max_move between two checked states, however far a small change of
+// configuration swings a long arm. `qsplan verify` checks exactly the same states, so an edge
+// accepted here at the fine resolution by the same checker verifies.
 //
 // States go to the checker in batches, ordered coarse to fine (b first, then the midpoint, the
 // quarter points, ...: bisection order), so that a blocked edge is usually rejected after a few states.
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "engine/space.hpp"
+#include "engine/sweep.hpp"
 
 namespace qs {
 
@@ -28,21 +32,43 @@ inline constexpr double kFineFactor = 10;
     return n > 1.0e9 ? 1000000000U : static_cast<std::uint32_t>(n);
 }
 
+// The fine check's bound on body motion between checked states, as a fraction of the world's
+// diagonal: a collision deeper than half of it cannot hide between two checked states.
+inline constexpr double kFineMove = 1e-4;
+[[nodiscard]] inline double fine_move(const Model& model) { return kFineMove * norm(model.world_upper - model.world_lower); }
+
+// How finely an edge is cut: by a step in the metric and, when `sweep` is set, so that no body
+// point moves more than `max_move` between states. Converts from a plain step.
+struct EdgeResolution {
+    double step = 0;
+    const SweepBound* sweep = nullptr;  // not owned; outlives the resolution
+    double max_move = 0;
+
+    EdgeResolution(double step_) : step(step_) {}  // NOLINT: a plain step is a resolution
+    EdgeResolution(double step_, const SweepBound& sweep_, double max_move_)
+        : step(step_), sweep(&sweep_), max_move(max_move_) {}
+
+    [[nodiscard]] std::uint32_t segments(const Metric& m, const double* a, const double* b) const {
+        const std::uint32_t n = edge_segments(distance(m, a, b), step);
+        return sweep ? std::max(n, edge_segments(qs::sweep(*sweep, a, b), max_move)) : n;
+    }
+};
+
 template <class Checker>
 class MotionValidator {
 public:
     static constexpr std::uint32_t kMaxBatch = 16;
 
-    MotionValidator(const Metric& metric, std::size_t level, double step)
-        : metric_(&metric), level_(level), step_(step), scratch_(kMaxBatch * metric.stride()) {}
+    MotionValidator(const Metric& metric, std::size_t level, EdgeResolution resolution)
+        : metric_(&metric), level_(level), res_(resolution), scratch_(kMaxBatch * metric.stride()) {}
 
-    [[nodiscard]] double step() const { return step_; }
+    [[nodiscard]] double step() const { return res_.step; }
 
     // Interpolated states submitted to the checker so far.
     [[nodiscard]] std::uint64_t states() const { return states_; }
 
     [[nodiscard]] bool valid(Checker& checker, const double* a, const double* b) {
-        const std::uint32_t n = edge_segments(distance(*metric_, a, b), step_);
+        const std::uint32_t n = res_.segments(*metric_, a, b);
         count_ = 0;
         batch_ = 2;  // small first batches: most blocked edges fail at b or the midpoint
         if (!push(checker, a, b, n, n)) return false;
@@ -68,7 +94,7 @@ public:
     // first colliding one (n, which `segments` receives, when the whole edge is free). The
     // states are those valid() checks, so `== segments` is exactly valid()'s verdict.
     [[nodiscard]] std::uint32_t free_prefix(Checker& checker, const double* a, const double* b, std::uint32_t& segments) {
-        const std::uint32_t n = edge_segments(distance(*metric_, a, b), step_);
+        const std::uint32_t n = res_.segments(*metric_, a, b);
         segments = n;
         const std::size_t stride = metric_->stride();
         std::uint32_t batch = 2;
@@ -105,7 +131,7 @@ private:
 
     const Metric* metric_;
     std::size_t level_;
-    double step_;
+    EdgeResolution res_;
     std::vector<double> scratch_;
     std::vector<std::uint64_t> seen_;  // interior indices already queued
     std::uint32_t count_ = 0, batch_ = 2;
@@ -117,9 +143,9 @@ private:
 // report where a path fails; `segments` receives n.
 template <class Checker>
 [[nodiscard]] std::uint32_t first_colliding_state(Checker& checker, const Metric& m, std::size_t level,
-                                                  const double* a, const double* b, double step,
+                                                  const double* a, const double* b, const EdgeResolution& step,
                                                   std::uint32_t& segments, std::vector<double>& state) {
-    const std::uint32_t n = edge_segments(distance(m, a, b), step);
+    const std::uint32_t n = step.segments(m, a, b);
     segments = n;
     state.resize(m.stride());
     for (std::uint32_t i = 1; i <= n; ++i) {
@@ -143,7 +169,8 @@ struct PathFault {
 template <class Checker>
 [[nodiscard]] std::optional<PathFault> check_path(Checker& checker, const Metric& m, std::size_t level,
                                                   std::span<const double> path, const double* start,
-                                                  const double* goal, double step, std::uint64_t* states_checked = nullptr) {
+                                                  const double* goal, const EdgeResolution& step,
+                                                  std::uint64_t* states_checked = nullptr) {
     const std::size_t stride = m.stride();
     const std::size_t waypoints = stride ? path.size() / stride : 0;
     PathFault f;

@@ -52,6 +52,8 @@ std::vector<LevelSetup> setup_levels(const Model& model, const Sequence& sequenc
         s.range = settings.range > 0 ? settings.range : 0.2 * s.metric.extent;
         s.step = edge_step(s.metric, settings.resolution);
         s.fine_step = edge_step(s.metric, fine_resolution(settings.resolution));
+        s.sweep = sweep_bound(model, lv);
+        s.fine_move = fine_move(model);
         out.push_back(std::move(s));
     }
     return out;

@@ -15,8 +15,9 @@
 // keeps nothing (Settings::extend Whole, as the paper and OMPL) unless Extend::Partial is asked
 // for: then it keeps its free part up to the first colliding state.
 //
-// Path safety: `qsplan verify` re-checks a path at resolution / 10 with FCL. When the full level
-// connects, each edge of its tree path is re-validated at resolution / 10 by the fine checker;
+// Path safety: `qsplan verify` re-checks a path at resolution / 10 with FCL, at states between
+// which no body point moves more than fine_move (engine/motion.hpp). When the full level
+// connects, each edge of its tree path is re-validated at those states by the fine checker;
 // an edge that fails kills its child's subtree (lazily: flags plus erasure from the nearest
 // index) and planning goes on. Shortcuts are validated at the fine resolution by the planning
 // checker and the shortcut path once more by the fine checker; if that last check fails the
@@ -102,12 +103,17 @@ template <class Checker>
 
 namespace detail {
 
-// What a level needs before planning: its metric, start and goal, Connect's range and steps.
+// What a level needs before planning: its metric, start and goal, Connect's range and steps,
+// and the fine check's resolution (a step in the metric and a bound on body motion).
 struct LevelSetup {
     std::uint16_t level = 0;
     Metric metric;
     std::vector<double> start, goal;
     double range = 0, step = 0, fine_step = 0;
+    SweepBound sweep;
+    double fine_move = 0;
+
+    [[nodiscard]] EdgeResolution fine() const { return {fine_step, sweep, fine_move}; }
 };
 
 [[nodiscard]] std::vector<LevelSetup> setup_levels(const Model& model, const Sequence& sequence,
@@ -279,7 +285,7 @@ private:
         LevelState<Checker>& L = *levels_.back();
         const auto goal = static_cast<std::uint32_t>(L.goal_node);
         extract_path(L.tree, goal, raw_path_);
-        if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(L.setup.metric, L.setup.level, L.setup.fine_step);
+        if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(L.setup.metric, L.setup.level, L.setup.fine());
         // Walk the path's nodes root first; the edge into node n is parent(n) -> n.
         path_nodes_.clear();
         for (std::uint32_t n = goal; n != kNoParent; n = L.tree.parent(n)) path_nodes_.push_back(n);
@@ -298,13 +304,13 @@ private:
     void simplify(PlanResult& r) {
         LevelState<Checker>& L = *levels_.back();
         const Metric& m = L.setup.metric;
-        MotionValidator<Checker> fine(m, L.setup.level, L.setup.fine_step);
+        MotionValidator<Checker> fine(m, L.setup.level, L.setup.fine());
         Rng rng = Rng::derived(settings_.seed, 1);
         const ShortcutStats st = shortcut(m, fine, checker_, r.path, rng, ShortcutSettings{}, stop_);
         r.shortcuts = st.accepted;
         // One checker does everything: every shortcut edge already passed it at the fine step.
         if (st.accepted == 0 || same_checker()) return;
-        if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(m, L.setup.level, L.setup.fine_step);
+        if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(m, L.setup.level, L.setup.fine());
         const std::size_t stride = m.stride();
         for (std::size_t k = stride; k < r.path.size(); k += stride) {
             if (fine_motion_->valid(fine_, r.path.data() + k - stride, r.path.data() + k)) continue;

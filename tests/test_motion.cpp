@@ -4,13 +4,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <span>
 #include <vector>
 
 #include "engine/collision.hpp"
 #include "engine/fcl_checker.hpp"
+#include "engine/kinematics.hpp"
 #include "engine/motion.hpp"
 #include "engine/space.hpp"
+#include "engine/sweep.hpp"
 #include "tests/support/toy_models.hpp"
 
 namespace {
@@ -190,4 +193,110 @@ TEST_CASE("a thin wall crossed by an arm edge is found by both checkers; a clear
     // Too coarse a step jumps over the wall: the resolution matters.
     qs::MotionValidator<qs::NativeChecker> coarse(m, 0, 1.0);
     CHECK(coarse.valid(native, a, b));
+}
+
+namespace {
+
+// The largest distance any corner point of any body moves between two states, over the
+// points that span each body (a capsule's end caps and a box's corners, pushed out by the
+// radius along every axis): a lower bound on the true largest body-point motion, which the
+// sweep bound must never be below.
+double largest_motion(const qs::Model& model, const qs::Level& level, const double* p, const double* q) {
+    const std::size_t n = level.body_end - level.body_begin;
+    std::vector<qs::Pose> frames(level.links + 1), pa(n), pb(n);
+    qs::body_poses(model, level, p, frames.data(), pa.data());
+    qs::body_poses(model, level, q, frames.data(), pb.data());
+    double worst = 0;
+    const qs::Bodies& b = model.bodies;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t k = level.body_begin + i;
+        const qs::Vec3 h = b.kind[k] == qs::ShapeKind::Box ? b.half[k] : qs::Vec3{b.half[k].x, 0, 0};
+        const double r = b.kind[k] == qs::ShapeKind::Box ? 0.0 : b.radius[k];
+        for (int corner = 0; corner < 8; ++corner)
+            for (int axis = 0; axis < 4; ++axis) {
+                qs::Vec3 v{corner & 1 ? h.x : -h.x, corner & 2 ? h.y : -h.y, corner & 4 ? h.z : -h.z};
+                if (axis == 1) v.x += r;
+                if (axis == 2) v.y += r;
+                if (axis == 3 && model.world == qs::WorldKind::Space) v.z += r;
+                worst = std::max(worst, qs::norm(pa[i] * v - pb[i] * v));
+            }
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("sweep bound: never below the motion of any body point between the states of an edge") {
+    std::mt19937_64 rng(7);
+    struct Case {
+        const char* name;
+        qs::Model model;
+    };
+    std::vector<Case> cases;
+    cases.push_back({"planar arm", qs::toy::planar_arm(5, 0.4, 0.05, 2.5, {2})});
+    cases.push_back({"planar snake", qs::toy::planar_snake(3, 0.3, {1})});
+    cases.push_back({"spatial snake", qs::toy::spatial_snake(3, 0.3, {1})});
+    cases.push_back({"spatial arm", qs::toy::spatial_arm7({3})});
+    for (Case& c : cases) {
+        qs::toy::boxify_links(c.model);  // boxes too, off their link's origin
+        for (const qs::Level& level : c.model.levels) {
+            const qs::Metric m = qs::metric_for(level);
+            const qs::SweepBound s = qs::sweep_bound(c.model, level);
+            std::vector<double> a(level.stride), b(level.stride), x(level.stride), y(level.stride);
+            double tightest = 1e9;
+            for (int trial = 0; trial < 200; ++trial) {
+                qs::toy::random_config(level, rng, a.data());
+                qs::toy::random_config(level, rng, b.data());
+                if (trial % 2) qs::interpolate(m, a.data(), b.data(), 0.05, b.data());  // short edges too
+                const double bound = qs::sweep(s, a.data(), b.data());
+                constexpr int kParts = 64;
+                double along = 0;
+                for (int i = 0; i < kParts; ++i) {
+                    qs::interpolate(m, a.data(), b.data(), static_cast<double>(i) / kParts, x.data());
+                    qs::interpolate(m, a.data(), b.data(), static_cast<double>(i + 1) / kParts, y.data());
+                    const double part = largest_motion(c.model, level, x.data(), y.data());
+                    INFO(c.name << " level " << level.name << " trial " << trial << " part " << i);
+                    REQUIRE(part <= bound / kParts * (1 + 1e-9) + 1e-12);
+                    along = std::max(along, part * kParts);
+                }
+                if (bound > 0) tightest = std::min(tightest, bound / std::max(along, 1e-300));
+            }
+            // Not trivially conservative: on some edge the bound is within 4x of the motion seen.
+            INFO(c.name << " level " << level.name);
+            CHECK(tightest <= 4.0);
+        }
+    }
+}
+
+TEST_CASE("sweep bound: one joint turning one capsule is exactly the tip's arc") {
+    const qs::Model arm = qs::toy::planar_arm(1, 1.0, 0.1, 3.0, {});
+    const qs::SweepBound s = qs::sweep_bound(arm, arm.full_level());
+    const double a[1] = {0.2}, b[1] = {-0.5};
+    // The capsule spans 0..1 along x with radius 0.1: its farthest point is 1.1 from the joint.
+    CHECK(qs::sweep(s, a, b) == doctest::Approx(0.7 * 1.1).epsilon(1e-12));
+}
+
+TEST_CASE("edge resolution: the body-motion bound adds states where a long arm swings far") {
+    qs::Model arm = qs::toy::planar_arm(1, 1.0, 0.02, 3.0, {});
+    const qs::Metric m = qs::metric_for(arm.full_level());
+    const qs::SweepBound s = qs::sweep_bound(arm, arm.full_level());
+    const double a[1] = {0}, b[1] = {1};
+    const qs::EdgeResolution plain(0.1);
+    CHECK(plain.segments(m, a, b) == 10);
+    // The tip (1.02 from the joint) sweeps 1.02: at most 0.001 per state needs 1020 states.
+    const qs::EdgeResolution fine(0.1, s, 0.001);
+    CHECK(fine.segments(m, a, b) == 1020);
+    // A coarse body bound leaves the metric's step in charge.
+    CHECK(qs::EdgeResolution(0.1, s, 10.0).segments(m, a, b) == 10);
+    // A wall thinner than the metric step but hit by the swinging tip is found with the bound.
+    // Radial, 0.004 thick across the tip's path, between the metric's states at 0.5 and 0.6 rad.
+    const double ang = 0.55;
+    qs::toy::add_box(arm, {1.0 * std::cos(ang), 1.0 * std::sin(ang), 0}, {0.06, 0.004, 1}, ang);
+    qs::NativeChecker native(arm);
+    REQUIRE(native.is_free(0, a));
+    REQUIRE(native.is_free(0, b));
+    qs::MotionValidator<qs::NativeChecker> metric_only(m, 0, plain);
+    qs::MotionValidator<qs::NativeChecker> bounded(m, 0, fine);
+    CHECK(metric_only.valid(native, a, b));  // the states 0.1 rad apart straddle the wall
+    CHECK_FALSE(bounded.valid(native, a, b));
 }

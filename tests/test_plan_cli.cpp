@@ -6,10 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -295,4 +297,97 @@ TEST_CASE("SIGINT: exit 130 and no output file") {
     REQUIRE(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 130);
     CHECK_FALSE(fs::exists(out));
+}
+
+// Issue 15's defects, each from a file a new user wrote (tests/regress/): planned by the binary
+// as a user runs it, each returned path checked by `qsplan verify`.
+namespace {
+
+std::string regress(const char* name) { return std::string(QS_SOURCE_DIR) + "/tests/regress/" + name; }
+
+}  // namespace
+
+TEST_CASE("a free spatial body reaches goals of any orientation") {
+    const std::string qs = regress("free_capsule_orientations.qs");
+    const std::string out = (scratch() / "orient.json").string();
+    // The goal whose quaternion's q . q rounds below 1 (never reached before), then 20 pairs with
+    // uniform roll, pitch and yaw, 1 m apart, clear of the crate.
+    std::vector<std::string> pairs{""};
+    std::mt19937_64 rng(15);
+    std::uniform_real_distribution<double> pos(0.3, 0.8), unit(-1, 1), angle(-3.14159, 3.14159), pitch(-1.5707, 1.5707);
+    while (pairs.size() < 21) {
+        const double s[3] = {pos(rng), pos(rng), pos(rng)};
+        double d[3] = {std::fabs(unit(rng)), std::fabs(unit(rng)), std::fabs(unit(rng))};
+        const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (n < 0.1) continue;
+        const double g[3] = {s[0] + d[0] / n, s[1] + d[1] / n, s[2] + d[2] / n};
+        const auto near_crate = [](const double* p) {
+            return std::hypot(p[0] - 1.7, p[1] - 0.3, p[2] - 0.3) < 0.35;
+        };
+        if (near_crate(s) || near_crate(g)) continue;
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      " --set sx=%.6f --set sy=%.6f --set sz=%.6f --set sr=%.6f --set sp=%.6f --set sw=%.6f"
+                      " --set gx=%.6f --set gy=%.6f --set gz=%.6f --set gr=%.6f --set gp=%.6f --set gw=%.6f",
+                      s[0], s[1], s[2], angle(rng), pitch(rng), angle(rng), g[0], g[1], g[2], angle(rng), pitch(rng),
+                      angle(rng));
+        pairs.emplace_back(buf);
+    }
+    int solved = 0;
+    for (const std::string& set : pairs) {
+        Run r = run(qs + set + " --out " + out);
+        INFO(set << "\n" << r.out);
+        CHECK(r.status == 0);
+        if (r.status != 0) continue;
+        ++solved;
+        Run v = run("verify " + qs + " " + out);
+        INFO(v.out);
+        CHECK(v.status == 0);
+    }
+    CHECK(solved == 21);
+}
+
+TEST_CASE("a revolute joint with one whole turn between its stops never turns through them") {
+    const std::string qs = regress("revolute_full_turn.qs");
+    const std::string out = (scratch() / "turn.json").string();
+    Run c = run("check " + qs);
+    CHECK(c.status == 0);
+    CHECK(c.out.find("warning: revolute joint limits") != std::string::npos);
+    CHECK(c.out.find("joint continuous") != std::string::npos);
+    for (int seed = 1; seed <= 10; ++seed) {
+        // Tree edges (no shortcuts) are at most the range, 0.2 x the extent (1.99 rad), in the
+        // joint's own, unwrapped terms; a step through the stop from 170 to -170 deg is 5.9 rad.
+        Run r = run(qs + " --no-simplify --seed " + std::to_string(seed) + " --out " + out);
+        INFO("seed " << seed << "\n" << r.out);
+        REQUIRE(r.status == 0);
+        const auto path = read_json(out)["path"];
+        double turned = 0;
+        for (std::size_t k = 1; k < path.size(); ++k) {
+            const double a = path[k - 1][0].get<double>(), b = path[k][0].get<double>();
+            CHECK(std::fabs(b - a) <= 2.0);
+            CHECK(std::fabs(b) <= 3.141593);
+            turned += std::fabs(b - a);
+        }
+        CHECK(turned >= 340 * 3.14159265358979 / 180 - 1e-9);  // the long way, through 0
+        // Shortcut, the path still goes round through 0 and passes the post at 0 folded.
+        Run s = run(qs + " --seed " + std::to_string(seed) + " --out " + out);
+        REQUIRE(s.status == 0);
+        Run v = run("verify " + qs + " " + out);
+        INFO(v.out);
+        CHECK(v.status == 0);
+    }
+}
+
+TEST_CASE("a path through a narrow gap does not graze the wall between its checked states") {
+    const std::string qs = regress("free_planar_wall_gap.qs");
+    const std::string out = (scratch() / "gap.json").string();
+    for (int seed = 1; seed <= 3; ++seed) {  // seed 2 returned a path 1 mm inside the wall
+        Run r = run(qs + " --seed " + std::to_string(seed) + " --out " + out);
+        INFO("seed " << seed << "\n" << r.out);
+        REQUIRE(r.status == 0);
+        // A check 1000 times finer in the metric than the planner's fine check.
+        Run v = run("verify " + qs + " " + out + " --resolution 1e-6");
+        INFO(v.out);
+        CHECK(v.status == 0);
+    }
 }

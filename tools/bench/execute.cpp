@@ -41,8 +41,10 @@ std::string verify_path(const Model& model, const std::string& file) {
     const Level& full = model.full_level();
     const Metric m = metric_for(full);
     FclChecker fcl(model);
+    const SweepBound sweep = sweep_bound(model, full);
     const auto f = check_path(fcl, m, model.levels.size() - 1, *path, model.problem.start.data(), model.problem.goal.data(),
-                              edge_step(m, fine_resolution(model.problem.settings.resolution)));
+                              EdgeResolution(edge_step(m, fine_resolution(model.problem.settings.resolution)), sweep,
+                                             fine_move(model)));
     if (!f) return {};
     switch (f->kind) {
         case PathFault::Kind::Empty: return "the path is empty";

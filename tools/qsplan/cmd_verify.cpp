@@ -1,9 +1,12 @@
 // qsplan verify FILE.qs PATH.json [--set NAME=VALUE]...
 // Re-checks a path written by `qsplan FILE.qs --out PATH.json` with the FCL checker, at ten times
-// the problem's resolution: every state interpolate(a, b, i / n) of every segment, the same states
-// the planner's final check accepted. The `--set` values recorded in PATH.json are applied unless
-// the command line gives its own. Exit 0 valid, 1 invalid (the first bad segment is reported),
+// the problem's resolution: every state interpolate(a, b, i / n) of every segment, with n also
+// large enough that no body point moves more than fine_move between states (engine/motion.hpp):
+// the same states the planner's final check accepted. The `--set` values recorded in PATH.json are applied unless
+// the command line gives its own. `--resolution R` checks at R x the extent instead (a much finer
+// step, to look between the states the planner checked). Exit 0 valid, 1 invalid (the first bad segment is reported),
 // 2 bad input (unreadable or malformed file, wrong dimension, out of bounds).
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -29,7 +32,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 int usage_error(const std::string& message) {
-    std::fprintf(stderr, "qsplan verify: %s\nusage: qsplan verify FILE.qs PATH.json [--set NAME=VALUE]...\n",
+    std::fprintf(stderr, "qsplan verify: %s\nusage: qsplan verify FILE.qs PATH.json [--resolution R] [--set NAME=VALUE]...\n",
                  message.c_str());
     return 2;
 }
@@ -96,8 +99,15 @@ int verify(Args args) {
     std::vector<std::string> files;
     std::vector<Override> overrides;
     bool cli_overrides = false;
+    double resolution = 0;  // 0: the problem's fine resolution
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--set") {
+        if (args[i] == "--resolution") {
+            if (i + 1 >= args.size()) return usage_error("--resolution needs a number");
+            const std::string_view v = args[++i];
+            const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), resolution);
+            if (ec != std::errc() || end != v.data() + v.size() || !(resolution > 0) || !std::isfinite(resolution))
+                return usage_error("--resolution " + std::string(v) + ": expected a positive number (a fraction of the extent)");
+        } else if (args[i] == "--set") {
             if (i + 1 >= args.size()) return usage_error("--set needs NAME=VALUE");
             auto o = parse_override(args[++i]);
             if (!o) return usage_error("--set " + std::string(args[i]) + ": " + o.error());
@@ -156,10 +166,11 @@ int verify(Args args) {
     }
 
     FclChecker fcl(model);
-    const double resolution = fine_resolution(model.problem.settings.resolution);
+    if (resolution == 0) resolution = fine_resolution(model.problem.settings.resolution);
     std::uint64_t states = 0;
+    const SweepBound sweep = sweep_bound(model, full);
     const auto fault = check_path(fcl, m, level, path, model.problem.start.data(), model.problem.goal.data(),
-                                  edge_step(m, resolution), &states);
+                                  EdgeResolution(edge_step(m, resolution), sweep, fine_move(model)), &states);
     if (fault) {
         const std::string at = config_text(fault->config.data(), stride);
         const auto contact = [&] {
@@ -187,8 +198,8 @@ int verify(Args args) {
         }
         return 1;
     }
-    std::printf("path valid: %zu segments, %llu states checked (FCL, resolution %g)\n", waypoints - 1,
-                static_cast<unsigned long long>(states), resolution);
+    std::printf("path valid: %zu segments, %llu states checked (FCL, resolution %g, body motion between states <= %g)\n",
+                waypoints - 1, static_cast<unsigned long long>(states), resolution, fine_move(model));
     return 0;
 }
 
