@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# A bench killed with SIGKILL at random moments (a fixed seed picks them) and resumed each time
-# loses no finished run, duplicates none, and ends with the summary of an uninterrupted bench.
+# A bench killed with SIGKILL at fixed points and resumed each time loses no finished run,
+# duplicates none, and ends with the summary of an uninterrupted bench. The points are counts of
+# finished runs (runs.jsonl lines), from a fixed list, not moments, so the test is the same on a
+# fast machine and a loaded one: each kill lands in a bench that is still running (it is asserted,
+# from the exit status 137) and that has logged at least the chosen number of runs.
 # SIGINT ends a bench with status 130, keeping its finished runs, and --resume goes on.
 # Runs are iteration-limited (tests/bench/tiny.qs), so their outcomes repeat exactly.
 # usage: kill_resume_test.sh PATH/TO/qsplan
@@ -9,37 +12,63 @@ qsplan=$1
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-args=(bench "$here/tiny.qs" --runs 25 --sweep post_r=0.1,0.15 --jobs 2 --no-progress)
+# 200 runs x 2 sweep points x 4 sequences = 1600 runs (about 1.5 s in Release): every kill below
+# comes at most 480 runs in, so the bench is far from finished when it comes.
+args=(bench "$here/tiny.qs" --runs 200 --sweep post_r=0.1,0.15 --jobs 2 --no-progress)
+total=1600
 
 "$qsplan" "${args[@]}" --out "$work/ref" > /dev/null
 
-RANDOM=4242
-kills=0
-for attempt in 1 2 3 4 5 6; do
-  resume=()
+lines() { if [[ -f $1 ]]; then wc -l < "$1"; else echo 0; fi; }
+# interrupt SIGNAL AT: starts a (resumed) bench into $work/cut, waits until its log holds AT
+# lines, sends SIGNAL and prints the bench's exit status. Fails if the bench ends by itself or
+# the log does not grow to AT within 60 s.
+interrupt() {
+  local signal=$1 at=$2 resume=() pid status=0 start=$SECONDS
   [[ -f "$work/cut/runs.jsonl" ]] && resume=(--resume)
-  "$qsplan" "${args[@]}" --out "$work/cut" "${resume[@]}" > /dev/null 2>&1 &
+  "$qsplan" "${args[@]}" --out "$work/cut" "${resume[@]}" > /dev/null 2> "$work/err" &
   pid=$!
-  # 20 to 400 ms into the bench.
-  sleep "0.$(printf '%03d' $((20 + RANDOM % 380)))"
-  if kill -KILL "$pid" 2> /dev/null; then kills=$((kills + 1)); fi
-  wait "$pid" 2> /dev/null || true
+  while (($(lines "$work/cut/runs.jsonl") < at)); do
+    if [[ ! -e /proc/$pid ]] || grep -q '^[^ ]* ([^)]*) Z' /proc/$pid/stat 2> /dev/null || ((SECONDS - start > 60)); then
+      break
+    fi
+    sleep 0.002
+  done
+  kill "-$signal" "$pid" 2> /dev/null || true
+  wait "$pid" || status=$?
+  echo "$status"
+}
+
+# Six SIGKILLs, each after a fixed number of new runs.
+kills=0
+for step in 5 60 1 120 33 200; do
+  before=$(lines "$work/cut/runs.jsonl")
+  status=$(interrupt KILL $((before + step)))
+  after=$(lines "$work/cut/runs.jsonl")
+  if ((status != 137)); then
+    echo "SIGKILL after $before + $step runs: exit status $status, expected 137 (killed); it ended by itself"
+    cat "$work/err"; exit 1
+  fi
+  if ((after < before + step || after >= total)); then
+    echo "SIGKILL after $before + $step runs: the log holds $after of $total runs"; exit 1
+  fi
+  kills=$((kills + 1))
+  echo "killed at $after runs (asked for $before + $step)"
 done
-echo "killed $kills times"
-lines=$(wc -l < "$work/cut/runs.jsonl" || echo 0)
-echo "runs kept after the kills: $lines"
+if ((kills != 6)); then echo "killed $kills times, expected 6"; exit 1; fi
+echo "killed $kills times; runs kept after the kills: $(lines "$work/cut/runs.jsonl") of $total"
 
 # SIGINT: status 130, finished runs kept.
-"$qsplan" "${args[@]}" --out "$work/cut" --resume > /dev/null 2> "$work/int.err" &
-pid=$!
-sleep 0.1
-kill -INT "$pid" 2> /dev/null || true
-status=0
-wait "$pid" || status=$?
-if [[ $status -ne 130 && $status -ne 0 ]]; then
-  echo "SIGINT: exit status $status, expected 130 (or 0 if it had finished)"; cat "$work/int.err"; exit 1
+before=$(lines "$work/cut/runs.jsonl")
+status=$(interrupt INT $((before + 40)))
+after=$(lines "$work/cut/runs.jsonl")
+if ((status != 130)); then
+  echo "SIGINT: exit status $status, expected 130"; cat "$work/err"; exit 1
 fi
-echo "SIGINT: exit status $status"
+if ((after < before + 40 || after >= total)) || [[ -e "$work/cut/summary.json" ]]; then
+  echo "SIGINT after $before + 40 runs: the log holds $after of $total runs, or a summary was written"; exit 1
+fi
+echo "SIGINT: exit status $status at $after runs"
 
 # A kill in the middle of a write leaves a torn last line: --resume ignores it and cuts it off.
 printf '{"index":7,"tool":"qsp' >> "$work/cut/runs.jsonl"
