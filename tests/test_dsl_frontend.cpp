@@ -4,8 +4,10 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "dsl/frontend.hpp"
@@ -311,6 +313,70 @@ TEST_CASE("self_collision off leaves no pairs") {
     CHECK_FALSE(m.chain.self_collision);
 }
 
+namespace {
+
+// The reference for a start's orientation, computed without engine/math.hpp: the rotation matrix
+// Rz(yaw) Ry(pitch) Rx(roll) multiplied out from the three axis rotations, then its quaternion
+// by Shepperd's method (the largest of w, x, y, z first, so that no division is by a small number).
+using M3 = std::array<std::array<double, 3>, 3>;
+
+M3 mul(const M3& a, const M3& b) {
+    M3 c{};
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k) c[i][j] += a[i][k] * b[k][j];
+    return c;
+}
+
+std::array<double, 4> reference_quaternion(double roll, double pitch, double yaw) {
+    const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
+    const double cy = std::cos(yaw), sy = std::sin(yaw);
+    const M3 rx{{{1, 0, 0}, {0, cr, -sr}, {0, sr, cr}}};
+    const M3 ry{{{cp, 0, sp}, {0, 1, 0}, {-sp, 0, cp}}};
+    const M3 rz{{{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}}};
+    const M3 r = mul(rz, mul(ry, rx));
+    const double t = r[0][0] + r[1][1] + r[2][2];
+    double x, y, z, w;  // (x, y, z, w) as the model stores them
+    if (t >= r[0][0] && t >= r[1][1] && t >= r[2][2]) {
+        w = std::sqrt(1 + t) / 2;
+        x = (r[2][1] - r[1][2]) / (4 * w);
+        y = (r[0][2] - r[2][0]) / (4 * w);
+        z = (r[1][0] - r[0][1]) / (4 * w);
+    } else if (r[0][0] >= r[1][1] && r[0][0] >= r[2][2]) {
+        x = std::sqrt(1 + 2 * r[0][0] - t) / 2;
+        w = (r[2][1] - r[1][2]) / (4 * x);
+        y = (r[0][1] + r[1][0]) / (4 * x);
+        z = (r[0][2] + r[2][0]) / (4 * x);
+    } else if (r[1][1] >= r[2][2]) {
+        y = std::sqrt(1 + 2 * r[1][1] - t) / 2;
+        w = (r[0][2] - r[2][0]) / (4 * y);
+        x = (r[0][1] + r[1][0]) / (4 * y);
+        z = (r[1][2] + r[2][1]) / (4 * y);
+    } else {
+        z = std::sqrt(1 + 2 * r[2][2] - t) / 2;
+        w = (r[1][0] - r[0][1]) / (4 * z);
+        x = (r[0][2] + r[2][0]) / (4 * z);
+        y = (r[1][2] + r[2][1]) / (4 * z);
+    }
+    return {x, y, z, w};
+}
+
+// All four components of the compiled quaternion q (x, y, z, w) against the reference, up to the
+// sign (q and -q are the same rotation).
+void check_rpy_quaternion(const double* q, double roll, double pitch, double yaw) {
+    const std::array<double, 4> e = reference_quaternion(roll, pitch, yaw);
+    const double sign = q[0] * e[0] + q[1] * e[1] + q[2] * e[2] + q[3] * e[3] < 0 ? -1 : 1;
+    CAPTURE(roll);
+    CAPTURE(pitch);
+    CAPTURE(yaw);
+    for (int i = 0; i < 4; ++i) {
+        CAPTURE(i);
+        CHECK(std::fabs(sign * q[i] - e[i]) < 1e-12);
+    }
+}
+
+}  // namespace
+
 TEST_CASE("spatial base: quaternion start, stride 7, R3 sphere and settings") {
     const qs::Model m = must_compile(R"(
 world space {
@@ -348,9 +414,7 @@ problem {
     CHECK(m.levels[0].base == qs::BaseMode::R3);
     CHECK(m.levels[0].stride == 3);
     REQUIRE(m.problem.start.size() == 8);
-    const qs::Quat q = qs::quat_from_rpy(0.1, 0.2, kPi / 2);
-    CHECK(m.problem.start[3] == doctest::Approx(q.x));
-    CHECK(m.problem.start[6] == doctest::Approx(q.w));
+    check_rpy_quaternion(m.problem.start.data() + 3, 0.1, 0.2, kPi / 2);
     CHECK(m.problem.start[7] == doctest::Approx(4 - 2 * kPi));  // continuous joints wrap
     CHECK(m.problem.settings.time_limit == doctest::Approx(0.25));
     CHECK(m.problem.settings.goal_bias == 0.1);
@@ -362,6 +426,37 @@ problem {
     const qs::Vec3 x = qs::column(m.obstacles.capsule_pose[0].rot, 0);
     CHECK(x.z == doctest::Approx(1));
     CHECK(m.bodies.name.back() == "R3.sphere");
+}
+
+TEST_CASE("spatial start orientations: rpy triples, pitch near +-90 deg, against a rotation matrix") {
+    // (roll, pitch, yaw) in degrees, written into the start as "N deg".
+    const double triples[][3] = {{0, 0, 0},       {30, 0, 0},      {0, 40, 0},       {0, 0, -120},
+                                 {10, 20, 90},    {-170, 35, 60},  {45, 89.9, -30},  {45, 90, -30},
+                                 {-60, -90, 100}, {5, -89.99, 179}, {179, 1, -179},   {120, 70, 200}};
+    for (const auto& t : triples) {
+        char start[160];
+        std::snprintf(start, sizeof start, "start (0, 0, 0, %.17g deg, %.17g deg, %.17g deg, 0)", t[0], t[1], t[2]);
+        std::string text = R"(
+world space { bounds (-2, -2, -1) (2, 2, 1) }
+robot drone {
+  base spatial { body sphere 0.15 }
+  link prop {
+    joint continuous z
+    body capsule from (-0.2, 0, 0) to (0.2, 0, 0) radius 0.01
+  }
+}
+problem {
+  START
+  goal (1.5, 0, 0, 0, 0, 0, 0)
+}
+)";
+        text.replace(text.find("START"), 5, start);
+        CAPTURE(text);
+        const qs::Model m = must_compile(text);
+        REQUIRE(m.problem.start.size() == 8);
+        const double d = kPi / 180;
+        check_rpy_quaternion(m.problem.start.data() + 3, t[0] * d, t[1] * d, t[2] * d);
+    }
 }
 
 TEST_CASE("for loops name their obstacles NAME_i") {
