@@ -104,8 +104,12 @@ TEST_CASE("mutation fuzz: fixed seed, bounded count, through the fuzz target") {
         "sqrt(", "nan", "1e-400"};
     Rng rng{20261214};
     const int count = 60000;
+    // What the mutations made: inputs unlike their seed, and of those how many still parse, so
+    // that a mutator that changes nothing (or only breaks the syntax) fails here.
+    int mutated = 0, parsing = 0, not_parsing = 0;
     for (int k = 0; k < count; ++k) {
-        std::string s = seeds[rng.below(seeds.size())];
+        const std::string& seed = seeds[rng.below(seeds.size())];
+        std::string s = seed;
         const std::size_t edits = 1 + rng.below(6);
         for (std::size_t e = 0; e < edits; ++e) {
             const std::size_t at = rng.below(s.size() + 1);
@@ -122,7 +126,15 @@ TEST_CASE("mutation fuzz: fixed seed, bounded count, through the fuzz target") {
                 default: if (at < s.size() && s[at] >= '0' && s[at] <= '9') s.insert(at, "9999999"); break;
             }
         }
+        if (s != seed) {
+            ++mutated;
+            ++(parse(s).sink.empty() ? parsing : not_parsing);
+        }
+        // The target aborts, failing the test, if an invariant breaks.
         LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
     }
-    CHECK(count == 60000);  // reaching here means no invariant broke (the target aborts if one does)
+    MESSAGE(mutated, " of ", count, " inputs mutated: ", parsing, " parse, ", not_parsing, " do not");
+    CHECK(mutated > count * 9 / 10);
+    CHECK(parsing > count / 20);
+    CHECK(not_parsing > count / 20);
 }
