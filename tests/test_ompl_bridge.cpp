@@ -250,6 +250,31 @@ struct Outcome {
     std::vector<double> ranges;
 };
 
+// Whether every state OMPL's full space interpolates on the path's edges, `step` (a fraction of
+// the space's extent) apart or closer, is free.
+bool edges_free(const Model& model, const std::vector<std::vector<double>>& path, WallChecker& checker,
+                double step) {
+    const Level& full = model.full_level();
+    auto space = ompl_bridge::make_space(model, full);
+    if (!space) return false;
+    (*space)->setup();
+    ob::State *a = (*space)->allocState(), *b = (*space)->allocState(), *x = (*space)->allocState();
+    std::vector<double> q(full.stride);
+    bool ok = true;
+    for (std::size_t i = 0; ok && i + 1 < path.size(); ++i) {
+        ompl_bridge::from_storage(full, path[i].data(), a);
+        ompl_bridge::from_storage(full, path[i + 1].data(), b);
+        const double n = std::ceil((*space)->distance(a, b) / (step * (*space)->getMaximumExtent()));
+        for (double k = 1; ok && k < n; ++k) {
+            (*space)->interpolate(a, b, k / n, x);
+            ompl_bridge::to_storage(full, x, q.data());
+            ok = checker.is_free(0, q.data());
+        }
+    }
+    for (ob::State* s : {a, b, x}) (*space)->freeState(s);
+    return ok;
+}
+
 // OMPL's QRRT leaks its hierarchy and keeps a static counter, so each run lives in a child
 // process that reports through a pipe and leaves with _exit (no leak report, no shared state).
 Outcome run_in_child(const Model& model, const ompl_bridge::RunOptions& options) {
@@ -270,6 +295,9 @@ Outcome run_in_child(const Model& model, const ompl_bridge::RunOptions& options)
             const Metric metric = metric_for(model.full_level());
             if (ok) ok = distance(metric, result->path.back().data(), model.problem.goal.data()) < 1e-9;
             for (const auto& q : result->path) ok = ok && checker.is_free(0, q.data());
+            // And so do its edges, as OMPL's full space interpolates them, at a tenth of the
+            // validity resolution (0.1% of the extent).
+            if (ok) ok = edges_free(model, result->path, checker, model.problem.settings.resolution / 10);
             out << "ok " << result->solved << ' ' << result->nodes << ' ' << result->validity_checks << ' ' << ok;
             for (double r : result->range_per_level) out << ' ' << r;
         }
