@@ -12,7 +12,7 @@ endif()
 option(QSPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QSPLAN_NATIVE_ARCH "Opt in to -march=native (the default build runs on any x86-64)" OFF)
 option(QSPLAN_FUZZ "Build the libFuzzer targets (clang only)" OFF)
-option(QSPLAN_WITH_OMPL "Build the OMPL comparison tool when libompl-dev is found" ON)
+option(QSPLAN_WITH_OMPL "Build the OMPL comparison tool and its tests (OFF: without OMPL; ON and OMPL missing: configure error)" ON)
 
 # Warnings everywhere; no FMA contraction so that every build, whatever its instruction set,
 # computes the same bits and so the same collision verdicts.

@@ -37,7 +37,7 @@ qs_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_jso
 add_dependencies(test_plan_cli qsplan)
 target_compile_definitions(test_plan_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")
 
-if(TARGET qs_ompl_bridge)
+if(QSPLAN_WITH_OMPL)  # else configured without OMPL on purpose (-DQSPLAN_WITH_OMPL=OFF)
   qs_test(test_ompl_bridge SOURCES test_ompl_bridge.cpp
           LIBS qs_ompl_bridge qs_test_support qs_dsl nlohmann_json::nlohmann_json LABEL unit)
   # It also runs the tool as the benchmark will, one process per planning run.
@@ -70,7 +70,7 @@ add_test(NAME bench_two_sequences COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/sc
 set_tests_properties(bench_two_sequences PROPERTIES LABELS "bench")
 add_test(NAME bench_collision_ab COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/scripts/collision_ab.py --self-test)
 set_tests_properties(bench_collision_ab PROPERTIES LABELS "bench")
-if(TARGET qsplan_ompl)
+if(QSPLAN_WITH_OMPL)
   add_test(NAME bench_vs_ompl_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/vs_ompl_test.sh
            $<TARGET_FILE:qsplan> $<TARGET_FILE:qsplan_ompl> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(bench_vs_ompl_test PROPERTIES LABELS "bench" TIMEOUT 120)
@@ -87,6 +87,17 @@ add_test(NAME reliability_verify_robots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reliability_bad_inputs reliability_faults reliability_verify_robots PROPERTIES
                      LABELS "reliability" TIMEOUT 1500)
+# The output cases that depend on the environment (a user to refuse, a device node to make), each
+# its own test, which ctest reports as skipped (exit 77) where the environment cannot run it.
+foreach(case readonly-dir char-device)
+  add_test(NAME reliability_faults_${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_reliability.sh $<TARGET_FILE:qsplan> --case ${case}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(reliability_faults_${case} PROPERTIES LABELS "reliability" TIMEOUT 300 SKIP_RETURN_CODE 77)
+  if(QSPLAN_SANITIZE)
+    set_tests_properties(reliability_faults_${case} PROPERTIES ENVIRONMENT "QS_SANITIZED=1;QS_TEST_SCALE=0.1")
+  endif()
+endforeach()
 if(QSPLAN_SANITIZE)
   set_tests_properties(reliability_bad_inputs reliability_faults reliability_verify_robots PROPERTIES
                        ENVIRONMENT "QS_SANITIZED=1;QS_TEST_SCALE=0.1")

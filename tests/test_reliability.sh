@@ -12,6 +12,9 @@
 # usage: test_reliability.sh PATH/TO/qsplan             the tests
 #        test_reliability.sh PATH/TO/qsplan --latency N  N SIGINT and N SIGTERM trials; prints
 #                                                        the latencies and their median
+#        test_reliability.sh PATH/TO/qsplan --case NAME  only the case NAME (readonly-dir,
+#                                                        char-device); exit 77 where the
+#                                                        environment cannot run it (a skip)
 set -uo pipefail
 qsplan=$(realpath "$1")
 here=$(cd "$(dirname "$0")" && pwd)
@@ -102,6 +105,61 @@ if [[ ${2:-} == --latency ]]; then
     echo "SIG$sig: median ${median} ms, min ${s[0]} ms, max ${s[n - 1]} ms"
   done
   exit 0
+fi
+
+# The cases that depend on the environment run only as their own ctest tests (`--case NAME`,
+# tests/CMakeLists.txt), which report a skip (exit 77) where the environment cannot run them.
+# A directory the user may not write to (as root: run as nobody, since root may write anywhere;
+# without setpriv, root cannot be refused: skipped).
+case_readonly_dir() {
+  local as_other=()
+  [[ $(id -u) == 0 ]] && command -v setpriv > /dev/null && as_other=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+  if [[ $(id -u) == 0 && ${#as_other[@]} -eq 0 ]]; then
+    echo "SKIP: running as root without setpriv, no user to be refused a read-only directory"; return 77
+  fi
+  mkdir "$work/locked"; chmod 555 "$work/locked"; chmod 755 "$work"
+  # The other user reads its own copy: the checkout may sit in a directory only root can enter
+  # (a fresh `mktemp -d` clone is mode 700).
+  cp "$faults/open_field.qs" "$work/open_field.qs"; chmod 644 "$work/open_field.qs"
+  "${as_other[@]}" "$qsplan" "$work/open_field.qs" --out "$work/locked/out.json" > /dev/null 2> "$work/err"
+  status=$?
+  expect "--out into a read-only directory: exit $status, expected 2" test "$status" -eq 2
+  expect "--out into a read-only directory: the message names PATH: $(cat "$work/err")" \
+    grep -q "^qsplan: cannot create $work/locked/out.json: Permission denied$" "$work/err"
+  expect "--out into a read-only directory: nothing made" test -z "$(ls -A "$work/locked")"
+}
+
+# A character device as the output (`--out /dev/null`, which as root could be replaced): the
+# text goes into the device, which stays a device. Shown on a copy of /dev/null made here (as
+# root), never on /dev/null itself; without root, on /dev/null, which the user cannot replace.
+# As root where mknod is refused (a container without CAP_MKNOD): skipped.
+case_char_device() {
+  local null=/dev/null
+  [[ $(id -u) == 0 ]] && mknod "$work/null" c 1 3 2> /dev/null && null="$work/null"
+  if [[ $null == /dev/null && $(id -u) == 0 ]]; then
+    echo "SKIP: running as root and mknod refused, no character device to write to but /dev/null itself"; return 77
+  fi
+  "$qsplan" "$faults/open_field.qs" --out "$null" > /dev/null 2> "$work/err"
+  status=$?
+  expect "--out onto a character device: exit $status, expected 0: $(cat "$work/err")" test "$status" -eq 0
+  expect "--out onto a character device: it is still a character device" test -c "$null"
+  expect "--out onto a character device: no temporary file beside it" \
+    test -z "$(find "$(dirname "$null")" -maxdepth 1 -name "$(basename "$null").tmp.*" -print -quit)"
+  [[ $null != /dev/null ]] && rm -f "$null"
+  return 0
+}
+
+if [[ ${2:-} == --case ]]; then
+  case ${3:-} in
+    readonly-dir) case_readonly_dir ;;
+    char-device) case_char_device ;;
+    *) echo "usage: $0 QSPLAN --case readonly-dir|char-device"; exit 2 ;;
+  esac
+  status=$?
+  ((status == 77)) && exit 77
+  echo "reliability (${3}): $checks checks, $failures failed"
+  ((checks > 0 && failures == 0))
+  exit
 fi
 
 echo "== planner faults"
@@ -244,22 +302,6 @@ expect "--out into a missing directory: the message names PATH, not PATH.tmp.PID
 (trap '' XFSZ; ulimit -f 1; exec "$qsplan" "$faults/open_field.qs" --out "$d/old.json") > /dev/null 2> "$work/err"
 expect "--out past the file size limit: the message names PATH, not PATH.tmp.PID: $(cat "$work/err")" \
   grep -q "^qsplan: cannot write $d/old.json: File too large$" "$work/err"
-# A directory the user may not write to (as root: run as nobody, since root may write anywhere).
-as_other=()
-[[ $(id -u) == 0 ]] && command -v setpriv > /dev/null && as_other=(setpriv --reuid=65534 --regid=65534 --clear-groups)
-if [[ $(id -u) != 0 || ${#as_other[@]} -gt 0 ]]; then
-  mkdir "$work/locked"; chmod 555 "$work/locked"; chmod 755 "$work"
-  # The other user reads its own copy: the checkout may sit in a directory only root can enter
-  # (a fresh `mktemp -d` clone is mode 700).
-  cp "$faults/open_field.qs" "$work/open_field.qs"; chmod 644 "$work/open_field.qs"
-  "${as_other[@]}" "$qsplan" "$work/open_field.qs" --out "$work/locked/out.json" > /dev/null 2> "$work/err"
-  status=$?
-  expect "--out into a read-only directory: exit $status, expected 2" test "$status" -eq 2
-  expect "--out into a read-only directory: the message names PATH: $(cat "$work/err")" \
-    grep -q "^qsplan: cannot create $work/locked/out.json: Permission denied$" "$work/err"
-  expect "--out into a read-only directory: nothing made" test -z "$(ls -A "$work/locked")"
-fi
-
 # A replaced file keeps its permissions; a symbolic link to a file stays a link, and its
 # target gets the new text.
 cp "$d/ok.json" "$d/mode.json"; chmod 600 "$d/mode.json"
@@ -274,20 +316,6 @@ expect "--out through a symbolic link: its target has the result" grep -q '"solv
 expect "--out through a symbolic link: no temporary file" only_files "$d" "link.json mode.json ok.json old.json old.svg target.json "
 rm -f "$d/mode.json" "$d/link.json" "$d/target.json"
 
-# A character device as the output (`--out /dev/null`, which as root could be replaced): the
-# text goes into the device, which stays a device. Shown on a copy of /dev/null made here (as
-# root), never on /dev/null itself; without root, on /dev/null, which the user cannot replace.
-null=/dev/null
-[[ $(id -u) == 0 ]] && mknod "$work/null" c 1 3 2> /dev/null && null="$work/null"
-if [[ $null != /dev/null || $(id -u) != 0 ]]; then
-  "$qsplan" "$faults/open_field.qs" --out "$null" > /dev/null 2> "$work/err"
-  status=$?
-  expect "--out onto a character device: exit $status, expected 0: $(cat "$work/err")" test "$status" -eq 0
-  expect "--out onto a character device: it is still a character device" test -c "$null"
-  expect "--out onto a character device: no temporary file beside it" \
-    test -z "$(find "$(dirname "$null")" -maxdepth 1 -name "$(basename "$null").tmp.*" -print -quit)"
-  [[ $null != /dev/null ]] && rm -f "$null"
-fi
 # A FIFO as the output: the whole result goes down it, and it stays a FIFO.
 mkfifo "$work/pipe"
 timeout 60 cat "$work/pipe" > "$work/piped.json" &

@@ -36,7 +36,9 @@ target_link_libraries(bench_nn PRIVATE qs_engine)
 add_executable(bench_collision bench_collision.cpp)
 target_link_libraries(bench_collision PRIVATE qs_engine qs_fcl qs_dsl qs_test_support)
 
-# The OMPL comparison tool (issue 5), only where Debian's libompl-dev is installed. OMPL's own
+# The OMPL comparison tool (issue 5), from Debian's libompl-dev (tools/install-deps.sh installs it).
+# Its absence is a configure error, so that its tests (test_ompl_bridge, bench_vs_ompl_test) never
+# vanish unnoticed; -DQSPLAN_WITH_OMPL=OFF builds without it on purpose. OMPL's own
 # omplConfig.cmake names Boost libraries a bare machine lacks, so link its library directly.
 if(QSPLAN_WITH_OMPL)
   find_library(OMPL_LIB ompl)
@@ -51,7 +53,9 @@ if(QSPLAN_WITH_OMPL)
     add_executable(qsplan_ompl ompl/main.cpp)
     target_link_libraries(qsplan_ompl PRIVATE qs_ompl_bridge qs_dsl qs_fcl nlohmann_json::nlohmann_json)
   else()
-    message(STATUS "OMPL not found: qsplan_ompl is not built")
+    message(FATAL_ERROR "OMPL not found (library: ${OMPL_LIB}, headers: ${OMPL_INCLUDE}, Boost: ${BOOST_INCLUDE}, "
+                        "Eigen: ${OMPL_EIGEN_INCLUDE}): install libompl-dev (tools/install-deps.sh), or configure "
+                        "with -DQSPLAN_WITH_OMPL=OFF to build without the OMPL comparison and its tests")
   endif()
 endif()
 
