@@ -14,6 +14,12 @@ endfunction()
 add_library(qs_test_support STATIC support/toy_models.cpp)
 target_link_libraries(qs_test_support PUBLIC qs_engine)
 
+# Generated problems (issue 15): the generator, its independent re-check (own kinematics and FCL
+# shapes) and the pipeline runner; a library so that the property and oracle tests share them.
+add_library(qs_problem_gen STATIC support/problem_gen.cpp support/problem_check.cpp support/model_equal.cpp
+            support/problem_run.cpp)
+target_link_libraries(qs_problem_gen PUBLIC qs_dsl qs_engine qs_fcl)
+
 # Kinematics and collision (col): unit tests and the native-vs-FCL differential test.
 qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_engine qs_test_support LABEL unit)
 qs_test(test_collision SOURCES test_collision.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
@@ -45,6 +51,14 @@ if(TARGET qs_ompl_bridge)
   target_compile_definitions(test_ompl_bridge PRIVATE QS_OMPL_TOOL="$<TARGET_FILE:qsplan_ompl>")
 endif()
 
+# Property tests over generated problems (gen): hundreds per run, thousands with QS_GEN_LONG.
+qs_test(test_generated SOURCES test_generated.cpp LIBS qs_problem_gen LABEL gen)
+target_compile_definitions(test_generated PRIVATE QS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+set_tests_properties(test_generated PROPERTIES TIMEOUT 900)
+if(QSPLAN_SANITIZE)
+  set_tests_properties(test_generated PROPERTIES ENVIRONMENT "QS_TEST_SCALE=0.1")
+endif()
+
 # The .qs front end (dsl): unit tests, golden diagnostics, round trip and fuzz replay.
 qs_test(test_dsl_frontend SOURCES test_dsl_frontend.cpp LIBS qs_dsl LABEL unit)
 qs_test(test_dsl_golden SOURCES test_dsl_golden.cpp LIBS qs_dsl LABEL golden)
@@ -54,6 +68,18 @@ add_test(NAME fuzz_frontend_replay
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(fuzz_frontend_replay PROPERTIES LABELS fuzz)
 qs_test(test_docs_examples SOURCES test_docs_examples.cpp LIBS qs_dsl LABEL unit)
+
+if(TARGET qsplan_ompl)
+  # OMPL's RRT as an oracle for qsplan's on generated problems (gen).
+  qs_test(test_oracle_ompl SOURCES test_oracle_ompl.cpp LIBS qs_problem_gen LABEL gen)
+  add_dependencies(test_oracle_ompl qsplan_ompl)
+  target_compile_definitions(test_oracle_ompl PRIVATE QS_OMPL_TOOL="$<TARGET_FILE:qsplan_ompl>"
+                             QS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_tests_properties(test_oracle_ompl PROPERTIES TIMEOUT 900)
+  if(QSPLAN_SANITIZE)
+    set_tests_properties(test_oracle_ompl PROPERTIES ENVIRONMENT "QS_TEST_SCALE=0.1")
+  endif()
+endif()
 
 # qsplan bench (tools/bench): units, then the command end to end on tests/bench/tiny.qs.
 qs_test(test_bench_enumerate SOURCES test_bench_enumerate.cpp LIBS qs_bench qs_test_support LABEL unit)
