@@ -136,8 +136,9 @@ RunOutcome run_problem(const GenProblem& p, const std::string& text, const RunOp
                 return fail(o, "dense re-check, full-turn joint wrapped", bad);
             FclChecker ref(model);
             const Metric m = metric_for(model.full_level());
-            if (!qs::check_path(ref, m, full, r.path, model.problem.start.data(), model.problem.goal.data(),
-                                edge_step(m, fine_resolution(settings.resolution))))
+            const auto fault = qs::check_path(ref, m, full, r.path, model.problem.start.data(), model.problem.goal.data(),
+                                              edge_step(m, fine_resolution(settings.resolution)));
+            if (!fault || (fault->kind != PathFault::Kind::Segment && fault->kind != PathFault::Kind::FirstState))
                 return fail(o, "dense re-check, between fine states", bad);
             return fail(o, "dense re-check", bad);
         }
