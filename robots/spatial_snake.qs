@@ -33,6 +33,12 @@ let link_r = 0.05
 let step = 0          # the planner's range; 0: 0.2 x each level's extent
 let bend = 90 deg     # every joint turns within +-bend
 let gap = 0.04        # from one capsule's end to the next joint
+let start_rpy_r = 0   # the head's orientation at the start and at the goal (roll, pitch, yaw)
+let start_rpy_p = 0
+let start_rpy_y = 0
+let goal_rpy_r = 0
+let goal_rpy_p = 0
+let goal_rpy_y = 0
 
 robot snake3 {
   base spatial {
@@ -67,8 +73,8 @@ quotients snake3 {
 }
 
 problem {
-  start (-pipe_len / 2 - room_x + 0.1, 0, 0, 0, 0, 0, 0, 0, 0, 0)
-  goal  (pipe_len / 2 + head_half + head_r + 0.05, 0.3, 0.3, 0, 0, 0, 0, 0, 0, 0)
+  start (-pipe_len / 2 - room_x + 0.1, 0, 0, start_rpy_r, start_rpy_p, start_rpy_y, 0, 0, 0, 0)
+  goal  (pipe_len / 2 + head_half + head_r + 0.05, 0.3, 0.3, goal_rpy_r, goal_rpy_p, goal_rpy_y, 0, 0, 0, 0)
   # The best measured (EXPERIMENTS.md, Scene calibration): the head alone first.
   sequence QRRT_6_10 = SE3 snake3
   sequence trivial = snake3             # plain RRT

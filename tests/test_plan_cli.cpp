@@ -391,3 +391,23 @@ TEST_CASE("a path through a narrow gap does not graze the wall between its check
         CHECK(v.status == 0);
     }
 }
+
+TEST_CASE("the bundled spatial snake plans from and to rotated heads") {
+    const std::string qs = std::string(QS_SOURCE_DIR) + "/robots/spatial_snake.qs";
+    const std::string out = (scratch() / "snake.json").string();
+    const std::string turned = " --set start_rpy_r=0.4 --set start_rpy_y=1.5707963 --set goal_rpy_r=0.7"
+                               " --set goal_rpy_p=-0.5 --set goal_rpy_y=1.1";
+    for (int seed = 1; seed <= 3; ++seed) {
+        Run r = run(qs + turned + " --sequence QRRT_3_6_10 --extend partial --iterations 60000 --seed " +
+                    std::to_string(seed) + " --out " + out);
+        INFO("seed " << seed << "\n" << r.out);
+        REQUIRE(r.status == 0);
+        const auto path = read_json(out)["path"];
+        // Neither end is the identity rotation (qw = 1).
+        CHECK(std::fabs(path.front()[6].get<double>()) < 0.99);
+        CHECK(std::fabs(path.back()[6].get<double>()) < 0.99);
+        Run v = run("verify " + qs + " " + out);
+        INFO(v.out);
+        CHECK(v.status == 0);
+    }
+}
