@@ -81,8 +81,10 @@ ShortcutStats shortcut(const Metric& m, MotionValidator<Checker>& motion, Checke
         const double before = cum[j + 1] - cum[i];
         const double after = distance(m, vi, from) + distance(m, from, to) + distance(m, to, vj1);
         if (!(after < before * (1 - settings.min_gain))) continue;
-        if (keep_p && !motion.valid(checker, vi, from)) continue;
+        // The new edge first: it is the one likely to be blocked, while the two pieces of the
+        // path's own edges are nearly always free and so cost all of their states.
         if (!motion.valid(checker, from, to)) continue;
+        if (keep_p && !motion.valid(checker, vi, from)) continue;
         if (keep_q && !motion.valid(checker, to, vj1)) continue;
         next.assign(path.begin(), path.begin() + static_cast<std::ptrdiff_t>((i + 1) * stride));
         if (keep_p) next.insert(next.end(), p.begin(), p.end());

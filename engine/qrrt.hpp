@@ -76,7 +76,7 @@ struct PlanResult {
     double path_length_raw = 0, path_length = 0;
     std::uint32_t rejected_paths = 0;    // tree paths that failed the fine re-check
     std::uint64_t killed_nodes = 0;      // nodes invalidated by those rejections
-    bool shortcut_rejected = false;      // the fine checker refused the shortcut path
+    bool shortcut_rejected = false;      // the fine check refused the first shortcut path (see simplify)
     std::uint32_t shortcuts = 0;         // shortcuts accepted
     double bytes_per_node = 0;           // tree + nearest index, averaged over all nodes
 
@@ -301,24 +301,39 @@ private:
         return true;
     }
 
+    // Shortcuts are tried with the metric's fine states alone (a blocked shortcut is refused
+    // after a few states either way, but a free one costs all of its states, and the body-motion
+    // bound multiplies them on long arms); the shortened path then passes the fine checker at the
+    // returned path's states (LevelSetup::fine). Should a shortcut graze an obstacle between the
+    // metric's states, shortcutting runs again from the tree path, every edge under the returned
+    // path's rule, and that path is checked once more; failing that, the tree path is returned.
     void simplify(PlanResult& r) {
         LevelState<Checker>& L = *levels_.back();
         const Metric& m = L.setup.metric;
-        MotionValidator<Checker> fine(m, L.setup.level, L.setup.fine());
+        MotionValidator<Checker> quick(m, L.setup.level, L.setup.fine_step);
         Rng rng = Rng::derived(settings_.seed, 1);
-        const ShortcutStats st = shortcut(m, fine, checker_, r.path, rng, ShortcutSettings{}, stop_);
+        ShortcutStats st = shortcut(m, quick, checker_, r.path, rng, ShortcutSettings{}, stop_);
         r.shortcuts = st.accepted;
-        // One checker does everything: every shortcut edge already passed it at the fine step.
-        if (st.accepted == 0 || same_checker()) return;
-        if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(m, L.setup.level, L.setup.fine());
-        const std::size_t stride = m.stride();
-        for (std::size_t k = stride; k < r.path.size(); k += stride) {
-            if (fine_motion_->valid(fine_, r.path.data() + k - stride, r.path.data() + k)) continue;
-            r.shortcut_rejected = true;
-            r.path = raw_path_;
-            r.shortcuts = 0;
-            return;
-        }
+        if (st.accepted == 0 || fine_path_valid(r.path)) return;
+        r.shortcut_rejected = true;
+        r.path = raw_path_;
+        MotionValidator<Checker> strict(m, L.setup.level, L.setup.fine());
+        rng = Rng::derived(settings_.seed, 1);
+        st = shortcut(m, strict, checker_, r.path, rng, ShortcutSettings{}, stop_);
+        r.shortcuts = st.accepted;
+        // One checker does everything: every shortcut edge already passed it at the fine states.
+        if (st.accepted == 0 || same_checker() || fine_path_valid(r.path)) return;
+        r.path = raw_path_;
+        r.shortcuts = 0;
+    }
+
+    bool fine_path_valid(const std::vector<double>& path) {
+        LevelState<Checker>& L = *levels_.back();
+        if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(L.setup.metric, L.setup.level, L.setup.fine());
+        const std::size_t stride = L.setup.metric.stride();
+        for (std::size_t k = stride; k < path.size(); k += stride)
+            if (!fine_motion_->valid(fine_, path.data() + k - stride, path.data() + k)) return false;
+        return true;
     }
 
     // Configurations checked by both checkers (one, when they are the same) since they were made.

@@ -96,6 +96,8 @@ add_test(NAME bench_two_sequences COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/sc
 set_tests_properties(bench_two_sequences PROPERTIES LABELS "bench")
 add_test(NAME bench_collision_ab COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/scripts/collision_ab.py --self-test)
 set_tests_properties(bench_collision_ab PROPERTIES LABELS "bench")
+add_test(NAME bench_tts_ab COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/scripts/tts_ab.py --self-test)
+set_tests_properties(bench_tts_ab PROPERTIES LABELS "bench")
 if(QSPLAN_WITH_OMPL)
   add_test(NAME bench_vs_ompl_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/vs_ompl_test.sh
            $<TARGET_FILE:qsplan> $<TARGET_FILE:qsplan_ompl> WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

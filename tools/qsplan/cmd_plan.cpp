@@ -197,7 +197,9 @@ void print_summary(const Model& m, const Sequence& seq, const Settings& st, cons
         std::printf("  path length %.4f", r.path_length_raw);
         if (st.simplify) std::printf(" -> %.4f after %u shortcuts (%.4f s)", r.path_length, r.shortcuts, r.simplify_time_s);
         std::printf(", %zu waypoints\n", r.waypoints());
-        if (r.shortcut_rejected) std::printf("  note: the FCL check refused the shortcut path; the tree path is kept\n");
+        if (r.shortcut_rejected)
+            std::printf("  note: the fine check refused the first shortcut path; %s\n",
+                        r.shortcuts ? "shortcut again under its rule" : "the tree path is kept");
     }
 }
 
