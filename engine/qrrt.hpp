@@ -19,10 +19,11 @@
 // which no body point moves more than fine_move (engine/motion.hpp). When the full level
 // connects, each edge of its tree path is re-validated at those states by the fine checker;
 // an edge that fails kills its child's subtree (lazily: flags plus erasure from the nearest
-// index) and planning goes on. Shortcuts are validated at the fine resolution by the planning
-// checker and the shortcut path once more by the fine checker; if that last check fails the
-// tree path is returned. Every returned edge has thus passed the fine checker at the states
-// `qsplan verify` checks.
+// index) and planning goes on. Shortcuts are tried at the metric's fine states by the planning
+// checker and the shortened path is checked by the fine checker at the returned path's states;
+// if that fails, shortcutting runs again under the returned path's rule, and if even that path
+// fails, the tree path is returned (simplify). Every returned edge has thus passed the fine
+// checker at the states `qsplan verify` checks.
 //
 // The planner is a template over its checkers (NativeChecker, FclChecker, or a test's own): no
 // virtual call per query.
