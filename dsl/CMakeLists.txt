@@ -1,4 +1,4 @@
-# The .qs front end: text -> tokens -> syntax tree -> checked model (engine/model.hpp).
+# The .qs front end: text -> tokens -> syntax tree -> checked model (engine/core/model.hpp).
 set(QS_DSL_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/source.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/lexer.cpp
@@ -16,5 +16,5 @@ set(QS_DSL_SOURCES
 # The fuzz build compiles the same sources with its own instrumentation (tools/fuzz).
 set(QS_DSL_SOURCES ${QS_DSL_SOURCES} PARENT_SCOPE)
 add_library(qs_dsl STATIC ${QS_DSL_SOURCES})
-target_link_libraries(qs_dsl PUBLIC qs_engine)
+target_link_libraries(qs_dsl PUBLIC qs_core)
 set_target_properties(qs_dsl PROPERTIES LINKER_LANGUAGE CXX)

@@ -1,6 +1,6 @@
 // The problem: start, goal, sequences and planner settings.
 #include "dsl/checker.hpp"
-#include "engine/setting_names.hpp"
+#include "engine/core/setting_names.hpp"
 
 namespace qs::dsl::check {
 

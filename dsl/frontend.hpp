@@ -1,12 +1,12 @@
 #pragma once
-// The .qs front end's public API: text in, a checked flat Model (engine/model.hpp) or a list of
+// The .qs front end's public API: text in, a checked flat Model (engine/core/model.hpp) or a list of
 // diagnostics out. Nothing here throws; every failure of the input is a Diagnostic.
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "engine/expected.hpp"
-#include "engine/model.hpp"
+#include "engine/core/expected.hpp"
+#include "engine/core/model.hpp"
 
 namespace qs {
 

@@ -12,7 +12,7 @@ endfunction()
 
 # Hand-built models for engine tests that must not depend on the compiler.
 add_library(qs_test_support STATIC support/toy_models.cpp)
-target_link_libraries(qs_test_support PUBLIC qs_engine)
+target_link_libraries(qs_test_support PUBLIC qs_core)
 
 # Generated problems (issue 15): the generator, its independent re-check (own kinematics and FCL
 # shapes) and the pipeline runner; a library so that the property and oracle tests share them.
@@ -21,18 +21,19 @@ add_library(qs_problem_gen STATIC support/problem_gen.cpp support/problem_check.
 target_link_libraries(qs_problem_gen PUBLIC qs_dsl qs_engine qs_fcl)
 
 # Kinematics and collision (col): unit tests and the native-vs-FCL differential test.
-qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_engine qs_test_support LABEL unit)
-qs_test(test_collision SOURCES test_collision.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
+qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_core qs_test_support LABEL unit)
+qs_test(test_collision SOURCES test_collision.cpp LIBS qs_collision qs_fcl qs_test_support LABEL unit)
 qs_test(test_simd SOURCES test_simd.cpp LIBS qs_engine qs_dsl qs_test_support LABEL unit)
 # The lane path's wide translation units may define nothing but their entry points (a weak
 # inline copy built with AVX could replace the plain one program-wide).
-add_test(NAME lanes_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols_test.sh $<TARGET_FILE:qs_engine>)
+add_test(NAME lanes_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols_test.sh
+         $<TARGET_FILE:qs_collision> $<TARGET_FILE:qs_nearest>)
 set_tests_properties(lanes_symbols PROPERTIES LABELS unit)
 qs_test(test_differential SOURCES test_differential.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
 qs_test(test_certified SOURCES test_certified.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
 
-qs_test(test_nearest SOURCES test_nearest.cpp LIBS qs_engine LABEL unit)
-qs_test(test_nearest_leaf SOURCES test_nearest_leaf.cpp LIBS qs_engine LABEL unit)
+qs_test(test_nearest SOURCES test_nearest.cpp LIBS qs_nearest LABEL unit)
+qs_test(test_nearest_leaf SOURCES test_nearest_leaf.cpp LIBS qs_nearest LABEL unit)
 
 # The planner (plan): fibers, edge validation, paths, QRRT; the qsplan command end to end.
 qs_test(test_fiber SOURCES test_fiber.cpp LIBS qs_engine qs_test_support LABEL unit)

@@ -2,17 +2,18 @@
 # The wider translation units of the lane path and of the nearest index's key kernel (built with
 # -mavx2 / -mavx512f) must define nothing but their entry points: an inline or template function
 # they emitted as a weak symbol could be the copy the linker keeps for the whole program, and then
-# run AVX instructions on a CPU without them. Usage: lanes_symbols_test.sh path/to/libqs_engine.a
+# run AVX instructions on a CPU without them.
+# Usage: lanes_symbols_test.sh LIBRARY.a... (the collision and nearest rooms' libraries)
 set -euo pipefail
-lib=$1
+libs=("$@")
 status=0
-# check MEMBER ISA WANT: MEMBER (an object of $lib) defines exactly WANT ("T symbol" lines, any order).
+# check MEMBER ISA WANT: MEMBER (an object of one of the libraries) defines exactly WANT ("T symbol" lines, any order).
 check() {
   local member=$1 isa=$2 want=$3 syms
-  syms=$(nm -A -g --defined-only "$lib" 2>/dev/null | awk -v m="$member" -F: '$2 == m {print $3}' | awk '{print $2, $3}' | sort)
+  syms=$(nm -A -g --defined-only "${libs[@]}" 2>/dev/null | awk -v m="$member" -F: '$2 == m {print $3}' | awk '{print $2, $3}' | sort)
   want=$(printf '%s\n' "$want" | sort)
   if [[ -z $syms ]]; then
-    [[ $isa == sse2 ]] && { echo "FAIL: $member not found in $lib"; status=1; }
+    [[ $isa == sse2 ]] && { echo "FAIL: $member not found in ${libs[*]}"; status=1; }
     return 0  # the wide units exist on x86-64 builds only
   fi
   if [[ $syms != "$want" ]]; then

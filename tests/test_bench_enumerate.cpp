@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "engine/qrrt.hpp"
+#include "engine/planner/qrrt.hpp"
 #include "support/toy_models.hpp"
 #include "tools/bench/enumerate.hpp"
 #include "tools/bench/plan.hpp"

@@ -1,4 +1,4 @@
-// The planner's fine checker (engine/certified_checker.hpp) must give FCL's verdicts: on every
+// The planner's fine checker (engine/collision/certified_checker.hpp) must give FCL's verdicts: on every
 // bundled robot, configuration by configuration and batch by batch, and right at contact, where
 // the native certificate cannot decide and FCL must.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
-#include "engine/certified_checker.hpp"
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/qrrt.hpp"
+#include "engine/collision/certified_checker.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/qrrt.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;

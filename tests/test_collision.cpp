@@ -7,12 +7,12 @@
 #include <random>
 #include <vector>
 
-#include "engine/broadphase.hpp"
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/narrowphase.hpp"
-#include "engine/self_pairs.hpp"
+#include "engine/collision/broadphase.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/core/kinematics.hpp"
+#include "engine/collision/narrowphase.hpp"
+#include "engine/collision/self_pairs.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;

@@ -12,7 +12,7 @@
 // Any other disagreement fails the test. The number of configurations in the band is printed
 // (so far always 0: random configurations rarely come within 1e-9 m of contact). The FCL side
 // runs GST_LIBCCD with a GJK tolerance of 1e-9; at FCL's default 1e-6 the capsule-box pairs
-// below found shallow penetrations that FCL misses (see engine/fcl_checker.cpp).
+// below found shallow penetrations that FCL misses (see engine/collision/fcl_checker.cpp).
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -26,12 +26,12 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/fiber.hpp"
-#include "engine/grown_model.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/space.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/fiber.hpp"
+#include "engine/collision/grown_model.hpp"
+#include "engine/core/kinematics.hpp"
+#include "engine/core/space.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;
@@ -267,7 +267,7 @@ TEST_CASE("native and FCL agree on every robots/*.qs file") {
 
 TEST_CASE("the non-default FCL solver, for the record") {
     // Runs the other GJK solver on part of the toy scenes and prints its disagreements; the
-    // choice of FclChecker::default_solver rests on these figures (see engine/fcl_checker.cpp).
+    // choice of FclChecker::default_solver rests on these figures (see engine/collision/fcl_checker.cpp).
     const FclSolver other = FclChecker::default_solver == FclSolver::Libccd ? FclSolver::Indep : FclSolver::Libccd;
     for (const Robot& r : toy::collision_scenes()) {
         const Tally t = compare(r.model, r.model.levels.size() - 1, 20000, other, 999, false);

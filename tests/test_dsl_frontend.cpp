@@ -1,4 +1,4 @@
-// The .qs front end: what the compiled Model holds (engine/model.hpp's filling rules), and the
+// The .qs front end: what the compiled Model holds (engine/core/model.hpp's filling rules), and the
 // limits, overrides and diagnostics that the golden tests do not pin one by one.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
@@ -14,7 +14,7 @@
 #include "dsl/source.hpp"
 #include "dsl/syntax.hpp"
 #include "dsl/token.hpp"
-#include "engine/math.hpp"
+#include "engine/core/math.hpp"
 
 namespace {
 
@@ -315,7 +315,7 @@ TEST_CASE("self_collision off leaves no pairs") {
 
 namespace {
 
-// The reference for a start's orientation, computed without engine/math.hpp: the rotation matrix
+// The reference for a start's orientation, computed without engine/core/math.hpp: the rotation matrix
 // Rz(yaw) Ry(pitch) Rx(roll) multiplied out from the three axis rotations, then its quaternion
 // by Shepperd's method (the largest of w, x, y, z first, so that no division is by a small number).
 using M3 = std::array<std::array<double, 3>, 3>;

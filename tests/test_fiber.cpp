@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "engine/fiber.hpp"
-#include "engine/fiber_base.hpp"
-#include "engine/setting_names.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/rng.hpp"
-#include "engine/space.hpp"
+#include "engine/planner/fiber.hpp"
+#include "engine/planner/fiber_base.hpp"
+#include "engine/core/setting_names.hpp"
+#include "engine/core/kinematics.hpp"
+#include "engine/core/rng.hpp"
+#include "engine/core/space.hpp"
 #include "tests/support/toy_models.hpp"
 
 namespace {

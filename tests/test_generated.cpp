@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/motion.hpp"
-#include "engine/qrrt.hpp"
-#include "engine/space.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/motion.hpp"
+#include "engine/planner/qrrt.hpp"
+#include "engine/core/space.hpp"
 #include "tests/support/problem_check.hpp"
 #include "tests/support/problem_gen.hpp"
 #include "tests/support/problem_run.hpp"

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/kinematics.hpp"
+#include "engine/core/kinematics.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;

@@ -8,12 +8,12 @@
 #include <span>
 #include <vector>
 
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/motion.hpp"
-#include "engine/space.hpp"
-#include "engine/sweep.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/core/kinematics.hpp"
+#include "engine/planner/motion.hpp"
+#include "engine/core/space.hpp"
+#include "engine/core/sweep.hpp"
 #include "tests/support/toy_models.hpp"
 
 namespace {

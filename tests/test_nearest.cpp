@@ -7,9 +7,9 @@
 #include <numbers>
 #include <vector>
 
-#include "engine/nearest.hpp"
-#include "engine/rng.hpp"
-#include "engine/space.hpp"
+#include "engine/nearest/nearest.hpp"
+#include "engine/core/rng.hpp"
+#include "engine/core/space.hpp"
 
 namespace {
 

@@ -12,12 +12,12 @@
 #include <numbers>
 #include <vector>
 
-#include "engine/collision.hpp"
-#include "engine/nearest_keys.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/nearest/nearest_keys.hpp"
 
-#include "engine/nearest.hpp"
-#include "engine/rng.hpp"
-#include "engine/space.hpp"
+#include "engine/nearest/nearest.hpp"
+#include "engine/core/rng.hpp"
+#include "engine/core/space.hpp"
 
 namespace {
 

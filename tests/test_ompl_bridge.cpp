@@ -25,8 +25,8 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "dsl/frontend.hpp"
-#include "engine/qrrt.hpp"
-#include "engine/space.hpp"
+#include "engine/planner/qrrt.hpp"
+#include "engine/core/space.hpp"
 #include "tests/support/toy_models.hpp"
 #include "tools/ompl/run.hpp"
 #include "tools/ompl/spaces.hpp"

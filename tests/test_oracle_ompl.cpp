@@ -16,10 +16,10 @@
 #include <string>
 
 #include "dsl/frontend.hpp"
-#include "engine/certified_checker.hpp"
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/qrrt.hpp"
+#include "engine/collision/certified_checker.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/qrrt.hpp"
 #include "tests/support/problem_check.hpp"
 #include "tests/support/problem_gen.hpp"
 #include "tests/support/problem_run.hpp"

@@ -6,10 +6,10 @@
 #include <span>
 #include <vector>
 
-#include "engine/path.hpp"
-#include "engine/rng.hpp"
-#include "engine/space.hpp"
-#include "engine/tree.hpp"
+#include "engine/planner/path.hpp"
+#include "engine/core/rng.hpp"
+#include "engine/core/space.hpp"
+#include "engine/planner/tree.hpp"
 #include "tests/support/toy_models.hpp"
 
 namespace {

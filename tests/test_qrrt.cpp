@@ -10,10 +10,10 @@
 #include <span>
 #include <vector>
 
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/motion.hpp"
-#include "engine/qrrt.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/motion.hpp"
+#include "engine/planner/qrrt.hpp"
 #include "tests/support/toy_models.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// The collision checker's lane path (engine/collision_lanes.hpp) against its scalar path: with
+// The collision checker's lane path (engine/collision/collision_lanes.hpp) against its scalar path: with
 // the dispatch forced to each instruction set this CPU has, every batch must name the same first
 // colliding configuration as the scalar path, and collisions() the same verdict for each one, over 10^5 uniform configurations of the full robot
 // of every robots/*.qs file, the lower levels, the toy scenes (boxes, spheres, capsules, box
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
-#include "engine/collision.hpp"
+#include "engine/collision/collision.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;

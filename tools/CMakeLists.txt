@@ -1,4 +1,6 @@
 # The qsplan command, benchmarks, fuzz targets.
+add_subdirectory(common)
+
 add_executable(qsplan
   qsplan/main.cpp
   qsplan/cmd_check.cpp
@@ -9,7 +11,7 @@ add_executable(qsplan
   qsplan/endpoints.cpp
   qsplan/interrupt.cpp
 )
-target_link_libraries(qsplan PRIVATE qs_bench qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
+target_link_libraries(qsplan PRIVATE qs_bench qs_tool_common qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
 
 # `qsplan bench` (docs/bench.md): enumeration, sweeps, runs log, stats, OMPL log, plots, pool.
 add_library(qs_bench STATIC
@@ -24,17 +26,17 @@ add_library(qs_bench STATIC
   bench/execute.cpp
   bench/plan.cpp
   bench/outputs.cpp
-  qsplan/path_json.cpp  # the bench re-checks OMPL's paths as `qsplan verify` does
 )
-target_link_libraries(qs_bench PUBLIC qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
+# qs_tool_common: the bench writes its outputs whole and re-checks OMPL's paths as `qsplan verify` does.
+target_link_libraries(qs_bench PUBLIC qs_tool_common qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
 
 # Nearest-neighbour query benchmark (BENCHMARKS.md, "Nearest neighbours").
 add_executable(bench_nn bench_nn.cpp)
-target_link_libraries(bench_nn PRIVATE qs_engine)
+target_link_libraries(bench_nn PRIVATE qs_nearest)
 
 # Collision throughput, native vs FCL (BENCHMARKS.md, "Collision throughput").
 add_executable(bench_collision bench_collision.cpp)
-target_link_libraries(bench_collision PRIVATE qs_engine qs_fcl qs_dsl qs_test_support)
+target_link_libraries(bench_collision PRIVATE qs_collision qs_fcl qs_dsl qs_test_support)
 
 # The OMPL comparison tool (issue 5), from Debian's libompl-dev (tools/install-deps.sh installs it).
 # Its absence is a configure error, so that its tests (test_ompl_bridge, bench_vs_ompl_test) never
@@ -51,7 +53,7 @@ if(QSPLAN_WITH_OMPL)
     target_include_directories(qs_ompl_bridge SYSTEM PUBLIC ${OMPL_INCLUDE} ${BOOST_INCLUDE} ${OMPL_EIGEN_INCLUDE})
     target_link_libraries(qs_ompl_bridge PUBLIC qs_engine ${OMPL_LIB})
     add_executable(qsplan_ompl ompl/main.cpp)
-    target_link_libraries(qsplan_ompl PRIVATE qs_ompl_bridge qs_dsl qs_fcl nlohmann_json::nlohmann_json)
+    target_link_libraries(qsplan_ompl PRIVATE qs_ompl_bridge qs_tool_common qs_dsl qs_fcl nlohmann_json::nlohmann_json)
   else()
     message(FATAL_ERROR "OMPL not found (library: ${OMPL_LIB}, headers: ${OMPL_INCLUDE}, Boost: ${BOOST_INCLUDE}, "
                         "Eigen: ${OMPL_EIGEN_INCLUDE}): install libompl-dev (tools/install-deps.sh), or configure "

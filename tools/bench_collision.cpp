@@ -24,8 +24,8 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;

@@ -3,7 +3,7 @@
 // print, parse and compile must give the model the original text gave.
 #include <string>
 
-#include "engine/model.hpp"
+#include "engine/core/model.hpp"
 
 namespace qs::gen {
 

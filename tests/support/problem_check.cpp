@@ -252,7 +252,7 @@ struct ProblemChecker::Impl {
         return {};
     }
 
-    // The planner's interpolation, as the docs and engine/space.hpp describe it.
+    // The planner's interpolation, as the docs and engine/core/space.hpp describe it.
     void interpolate(const double* a, const double* b, double t, double* out) const {
         std::size_t c = 0;
         if (p->base.kind == Base::Planar) {

@@ -2,7 +2,7 @@
 // An independent re-check of configurations and paths of a GenProblem (problem_gen.hpp): its own
 // forward kinematics (T_j = T_{j-1} * next_{j-1} * R(axis_j, q_j), docs/qs-language.md) and FCL
 // shapes built from the generator's description, never from the compiled Model or
-// engine/kinematics. Configurations are in qsplan's storage layout (engine/model.hpp: base
+// engine/kinematics. Configurations are in qsplan's storage layout (engine/core/model.hpp: base
 // x y [z], theta or qx qy qz qw, then the movable joints).
 //
 // A path is checked segment by segment along the planner's interpolation (joints linearly,

@@ -1,12 +1,12 @@
 #pragma once
 // Hand-built models for engine tests that must not depend on the .qs compiler. They follow the
-// filling rules of engine/model.hpp exactly, as the compiler does.
+// filling rules of engine/core/model.hpp exactly, as the compiler does.
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "engine/model.hpp"
+#include "engine/core/model.hpp"
 
 namespace qs::toy {
 

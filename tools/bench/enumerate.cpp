@@ -4,7 +4,7 @@
 #include <bit>
 #include <map>
 
-#include "engine/qrrt.hpp"
+#include "engine/planner/qrrt.hpp"
 
 namespace qs::bench {
 

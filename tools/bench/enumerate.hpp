@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/expected.hpp"
-#include "engine/model.hpp"
+#include "engine/core/expected.hpp"
+#include "engine/core/model.hpp"
 
 namespace qs::bench {
 

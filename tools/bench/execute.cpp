@@ -15,12 +15,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/collision.hpp"
-#include "engine/certified_checker.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/motion.hpp"
-#include "engine/qrrt.hpp"
-#include "tools/qsplan/path_json.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/certified_checker.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/motion.hpp"
+#include "engine/planner/qrrt.hpp"
+#include "tools/common/path_json.hpp"
 
 extern char** environ;
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
-#include "engine/model.hpp"
+#include "engine/core/model.hpp"
 #include "tools/bench/enumerate.hpp"
 #include "tools/bench/record.hpp"
 #include "tools/bench/sweep.hpp"

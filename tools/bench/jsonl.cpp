@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/atomic_file.hpp"
+#include "tools/common/atomic_file.hpp"
 
 namespace qs::bench {
 

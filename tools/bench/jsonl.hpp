@@ -2,13 +2,13 @@
 // runs.jsonl: the bench's append-only log, one finished run per line. Each line goes out in one
 // write(2) on an O_APPEND descriptor followed by fsync, so a bench killed at any moment leaves
 // whole lines and at most one torn last line, which reading ignores and resuming cuts off.
-// (The one output file that is not written through engine/atomic_file.hpp.)
+// (The one output file that is not written through tools/common/atomic_file.hpp.)
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "engine/atomic_file.hpp"
-#include "engine/expected.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "engine/core/expected.hpp"
 #include "tools/bench/record.hpp"
 
 namespace qs::bench {

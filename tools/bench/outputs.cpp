@@ -3,7 +3,7 @@
 #include <cctype>
 #include <map>
 
-#include "engine/atomic_file.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/bench/ompl_log.hpp"
 #include "tools/bench/plots.hpp"
 #include "tools/bench/stats.hpp"

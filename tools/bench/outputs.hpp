@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/expected.hpp"
+#include "engine/core/expected.hpp"
 #include "tools/bench/record.hpp"
 
 namespace qs::bench {

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/expected.hpp"
+#include "engine/core/expected.hpp"
 #include "tools/bench/execute.hpp"
 #include "tools/bench/record.hpp"
 

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/expected.hpp"
+#include "engine/core/expected.hpp"
 
 namespace qs::bench {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
-#include "engine/expected.hpp"
+#include "engine/core/expected.hpp"
 
 namespace qs::bench {
 

@@ -72,9 +72,9 @@
 #include <ompl/util/Console.h>
 
 #include "dsl/frontend.hpp"
-#include "engine/atomic_file.hpp"
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
 #include "tools/ompl/run.hpp"
 
 namespace {

@@ -28,8 +28,8 @@
 #include <ompl/util/Exception.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include "engine/expected.hpp"
-#include "engine/model.hpp"
+#include "engine/core/expected.hpp"
+#include "engine/core/model.hpp"
 #include "tools/ompl/planners.hpp"
 #include "tools/ompl/spaces.hpp"
 

@@ -6,7 +6,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
 
-#include "engine/space.hpp"
+#include "engine/core/space.hpp"
 
 namespace qs::ompl_bridge {
 

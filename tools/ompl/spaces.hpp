@@ -7,7 +7,7 @@
 //   SE2 / SE3, no joints      -> SE2StateSpace / SE3StateSpace
 //   SE2 / SE3 + n joints      -> CompoundStateSpace of exactly two parts, added with
 //                                addSubspace(SE2 or SE3, 1) and addSubspace(R^n, 1)
-// The metric of every such space equals qsplan's (engine/space.hpp); tests/test_ompl_bridge.cpp
+// The metric of every such space equals qsplan's (engine/core/space.hpp); tests/test_ompl_bridge.cpp
 // checks distances, interpolation and extents against each other.
 #include <cstddef>
 #include <cstdint>
@@ -17,8 +17,8 @@
 #include <ompl/base/State.h>
 #include <ompl/base/StateSpace.h>
 
-#include "engine/expected.hpp"
-#include "engine/model.hpp"
+#include "engine/core/expected.hpp"
+#include "engine/core/model.hpp"
 
 namespace qs::ompl_bridge {
 
@@ -29,7 +29,7 @@ namespace qs::ompl_bridge {
                                                                          const Level& level);
 
 // OMPL state <-> qsplan storage coordinates of `level` (Level::stride doubles, layout as in
-// engine/model.hpp). `state` must come from the space make_space built for `level`. SE(2) angles
+// engine/core/model.hpp). `state` must come from the space make_space built for `level`. SE(2) angles
 // are wrapped into [-pi, pi), OMPL's bounds; everything else is copied as is.
 void to_storage(const Level& level, const ompl::base::State* state, double* out);
 void from_storage(const Level& level, const double* q, ompl::base::State* state);

@@ -19,9 +19,9 @@
 #include <nlohmann/json.hpp>
 
 #include "dsl/frontend.hpp"
-#include "engine/atomic_file.hpp"
-#include "engine/collision.hpp"
-#include "engine/setting_names.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/core/setting_names.hpp"
 #include "tools/bench/enumerate.hpp"
 #include "tools/bench/execute.hpp"
 #include "tools/bench/jsonl.hpp"

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "dsl/frontend.hpp"
-#include "engine/setting_names.hpp"
+#include "engine/core/setting_names.hpp"
 #include "tools/qsplan/commands.hpp"
 
 namespace qs::cli {

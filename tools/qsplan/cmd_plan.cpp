@@ -15,13 +15,13 @@
 #include <nlohmann/json.hpp>
 
 #include "dsl/frontend.hpp"
-#include "engine/atomic_file.hpp"
-#include "engine/collision.hpp"
-#include "engine/certified_checker.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/setting_names.hpp"
-#include "engine/qrrt.hpp"
-#include "engine/space.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/certified_checker.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/core/setting_names.hpp"
+#include "engine/planner/qrrt.hpp"
+#include "engine/core/space.hpp"
 #include "tools/qsplan/commands.hpp"
 #include "tools/qsplan/endpoints.hpp"
 #include "tools/qsplan/interrupt.hpp"
@@ -264,7 +264,7 @@ int plan(Args args) {
     }
 
     // Native planning re-checks its paths with FCL's verdicts, certified natively where it can
-    // (engine/certified_checker.hpp); --checker fcl uses FCL for everything.
+    // (engine/collision/certified_checker.hpp); --checker fcl uses FCL for everything.
     const PlanResult r = [&] {
         if (a.checker == "fcl") return plan_qrrt(model, *seq, st, fcl, fcl, &g_stop);
         CertifiedChecker fine(model, fcl);

@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
-#include "engine/atomic_file.hpp"
-#include "engine/fiber.hpp"
-#include "engine/kinematics.hpp"
-#include "engine/space.hpp"
+#include "tools/common/atomic_file.hpp"
+#include "engine/planner/fiber.hpp"
+#include "engine/core/kinematics.hpp"
+#include "engine/core/space.hpp"
 #include "tools/qsplan/commands.hpp"
-#include "tools/qsplan/path_json.hpp"
+#include "tools/common/path_json.hpp"
 
 namespace qs::cli {
 

@@ -1,7 +1,7 @@
 // qsplan verify FILE.qs PATH.json [--set NAME=VALUE]...
 // Re-checks a path written by `qsplan FILE.qs --out PATH.json` with the FCL checker, at ten times
 // the problem's resolution: every state interpolate(a, b, i / n) of every segment, with n also
-// large enough that no body point moves more than fine_move between states (engine/motion.hpp):
+// large enough that no body point moves more than fine_move between states (engine/planner/motion.hpp):
 // the same states the planner's final check accepted. The `--set` values recorded in PATH.json are applied unless
 // the command line gives its own. `--resolution R` checks at R x the extent instead (a much finer
 // step, to look between the states the planner checked). Exit 0 valid, 1 invalid (the first bad segment is reported),
@@ -18,12 +18,12 @@
 #include <nlohmann/json.hpp>
 
 #include "dsl/frontend.hpp"
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/motion.hpp"
-#include "engine/space.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/motion.hpp"
+#include "engine/core/space.hpp"
 #include "tools/qsplan/commands.hpp"
-#include "tools/qsplan/path_json.hpp"
+#include "tools/common/path_json.hpp"
 
 namespace qs::cli {
 

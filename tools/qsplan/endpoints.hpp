@@ -4,8 +4,8 @@
 #include <string>
 #include <string_view>
 
-#include "engine/collision.hpp"
-#include "engine/model.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/core/model.hpp"
 
 namespace qs::cli {
 
