@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/core/checker.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/core/kinematics.hpp"
@@ -37,6 +38,7 @@ struct BandChecker {
     }
     std::uint64_t checks() const { return n; }
 };
+static_assert(qs::CollisionChecker<BandChecker>);
 
 // A band around 0.5 in the first of two coordinates, wider than one step, so that some state of
 // an edge across it must land in it.

@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/core/checker.hpp"
 #include "engine/planner/path.hpp"
 #include "engine/core/rng.hpp"
 #include "engine/core/space.hpp"
@@ -28,6 +29,7 @@ struct DiskChecker {
     }
     std::uint64_t checks() const { return n; }
 };
+static_assert(qs::CollisionChecker<DiskChecker>);
 
 qs::Metric plane_metric() {
     static const qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 3, {});

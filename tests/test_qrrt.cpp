@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/core/checker.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/planner/motion.hpp"
@@ -105,6 +106,7 @@ struct StoppingChecker {
     }
     std::uint64_t checks() const { return inner.checks(); }
 };
+static_assert(qs::CollisionChecker<StoppingChecker>);
 
 }  // namespace
 

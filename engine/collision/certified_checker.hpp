@@ -47,5 +47,6 @@ private:
     std::unique_ptr<Grown> grown_;
     std::uint64_t checks_ = 0, referred_ = 0;
 };
+static_assert(CollisionChecker<CertifiedChecker>);
 
 }  // namespace qs

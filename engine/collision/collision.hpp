@@ -1,8 +1,8 @@
 #pragma once
 // The native batched collision checker: forward kinematics fused with robot-vs-obstacle and
 // self-collision tests, over configurations stored back to back (a level's stride each).
-// The FCL reference (engine/collision/fcl_checker.hpp) offers the same interface, so the planner is a
-// template over the checker type, not a virtual call per query.
+// A CollisionChecker (engine/core/checker.hpp), as are the FCL reference
+// (engine/collision/fcl_checker.hpp) and the certified checker built on both.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engine/collision/collision_lanes.hpp"
+#include "engine/core/checker.hpp"
 #include "engine/core/model.hpp"
 #include "engine/core/simd.hpp"
 
@@ -70,5 +71,6 @@ private:
     std::unique_ptr<Impl> impl_;
     std::uint64_t checks_ = 0;
 };
+static_assert(CollisionChecker<NativeChecker>);
 
 }  // namespace qs

@@ -1,7 +1,8 @@
 #pragma once
-// The FCL reference checker: the same interface as NativeChecker (engine/collision/collision.hpp), built on
-// FCL 0.7 with libccd, for the differential test, `--checker fcl` and the benchmarks. FCL and
-// Eigen stay behind the Impl so that including this header costs nothing.
+// The FCL reference checker: a CollisionChecker (engine/core/checker.hpp) with the queries of
+// NativeChecker (engine/collision/collision.hpp) besides, built on FCL 0.7 with libccd, for the
+// differential test, `--checker fcl` and the benchmarks. FCL and Eigen stay behind the Impl so
+// that including this header costs nothing.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -41,5 +42,6 @@ private:
     std::unique_ptr<Impl> impl_;
     std::uint64_t checks_ = 0;
 };
+static_assert(CollisionChecker<FclChecker>);
 
 }  // namespace qs

@@ -16,6 +16,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/core/checker.hpp"
 #include "engine/core/space.hpp"
 #include "engine/core/sweep.hpp"
 
@@ -54,7 +55,7 @@ struct EdgeResolution {
     }
 };
 
-template <class Checker>
+template <CollisionChecker Checker>
 class MotionValidator {
 public:
     static constexpr std::uint32_t kMaxBatch = 16;
@@ -141,7 +142,7 @@ private:
 // The first colliding state of the edge a -> b in order along the edge: its index i in 1..n
 // (the state is left in `state`), or 0 when every state is free. Used by `qsplan verify` to
 // report where a path fails; `segments` receives n.
-template <class Checker>
+template <CollisionChecker Checker>
 [[nodiscard]] std::uint32_t first_colliding_state(Checker& checker, const Metric& m, std::size_t level,
                                                   const double* a, const double* b, const EdgeResolution& step,
                                                   std::uint32_t& segments, std::vector<double>& state) {
@@ -166,7 +167,7 @@ struct PathFault {
     std::vector<double> config;        // the offending configuration
 };
 
-template <class Checker>
+template <CollisionChecker Checker>
 [[nodiscard]] std::optional<PathFault> check_path(Checker& checker, const Metric& m, std::size_t level,
                                                   std::span<const double> path, const double* start,
                                                   const double* goal, const EdgeResolution& step,

@@ -36,7 +36,7 @@ struct ShortcutStats {
 // shortcut p -> q replaces the stretch between them; it is kept when it is shorter and the three
 // new edges (v_i -> p, p -> q, q -> v_j+1) are valid under `motion`, so every edge of the result
 // has been validated at `motion`'s resolution. Deterministic given `rng`.
-template <class Checker>
+template <CollisionChecker Checker>
 ShortcutStats shortcut(const Metric& m, MotionValidator<Checker>& motion, Checker& checker, std::vector<double>& path,
                        Rng& rng, const ShortcutSettings& settings = {}, const std::atomic<bool>* stop = nullptr);
 
@@ -48,7 +48,7 @@ void arc_lengths(const Metric& m, std::span<const double> path, std::vector<doub
 std::size_t locate(const std::vector<double>& cum, double s, double& t);
 }  // namespace detail
 
-template <class Checker>
+template <CollisionChecker Checker>
 ShortcutStats shortcut(const Metric& m, MotionValidator<Checker>& motion, Checker& checker, std::vector<double>& path,
                        Rng& rng, const ShortcutSettings& settings, const std::atomic<bool>* stop) {
     ShortcutStats stats;

@@ -24,8 +24,8 @@
 // tree path is returned. Every returned edge has thus passed the fine checker at the states
 // `qsplan verify` checks.
 //
-// The planner is a template over its checkers (NativeChecker, FclChecker, or a test's own): no
-// virtual call per query.
+// The planner is a template over its checkers, each a CollisionChecker (engine/core/checker.hpp):
+// no virtual call per query.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -36,6 +36,7 @@
 
 #include "engine/planner/fiber.hpp"
 #include "engine/planner/fiber_base.hpp"
+#include "engine/core/checker.hpp"
 #include "engine/core/model.hpp"
 #include "engine/planner/motion.hpp"
 #include "engine/nearest/nearest.hpp"
@@ -89,11 +90,11 @@ struct PlanResult {
 
 // Plans from model.problem.start to model.problem.goal through `sequence` (check_sequence must
 // accept it). `stop`, when given, ends the run as Interrupted within one iteration of being set.
-template <class Checker, class FineChecker>
+template <CollisionChecker Checker, CollisionChecker FineChecker>
 [[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
                                    Checker& checker, FineChecker& fine, const std::atomic<bool>* stop = nullptr);
 
-template <class Checker>
+template <CollisionChecker Checker>
 [[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
                                    Checker& checker, const std::atomic<bool>* stop = nullptr) {
     return plan_qrrt(model, sequence, settings, checker, checker, stop);
@@ -357,7 +358,7 @@ private:
 
 }  // namespace detail
 
-template <class Checker, class FineChecker>
+template <CollisionChecker Checker, CollisionChecker FineChecker>
 PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
                      FineChecker& fine, const std::atomic<bool>* stop) {
     detail::Qrrt<Checker, FineChecker> q(model, sequence, settings, checker, fine, stop);
