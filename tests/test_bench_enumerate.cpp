@@ -30,7 +30,7 @@ void check_enumeration(const Model& m, std::size_t J) {
             CHECK(s.levels[i - 1] < s.levels[i]);
             CHECK(s.dims[i - 1] < s.dims[i]);  // strictly nested: each a strict simplification of the next
         }
-        CHECK(check_sequence(m, s.as_sequence()).empty());
+        CHECK(check_sequence(m, s.as_sequence()).has_value());
         CHECK(s.level_names.size() == s.levels.size());
     }
     CHECK(distinct.size() == seqs.size());

@@ -457,7 +457,7 @@ TEST_CASE("every bundled robot and every sequence qsplan plans has its OMPL form
             for (std::size_t k = 0; k < J; ++k)
                 if (mask & (1u << k)) seq.levels.push_back(static_cast<std::uint16_t>(k));
             seq.levels.push_back(static_cast<std::uint16_t>(J));
-            if (!qs::check_sequence(*model, seq).empty()) continue;
+            if (!qs::check_sequence(*model, seq)) continue;
             ++accepted;
             const auto ok = ompl_bridge::check_sequence(*model, seq.levels);
             CHECK_MESSAGE(ok.has_value(), (ok ? std::string() : ok.error()));

@@ -37,7 +37,7 @@ qs::Sequence sequence_of(const qs::Model& m, std::vector<std::uint16_t> levels) 
     qs::Sequence s;
     s.name = "test";
     s.levels = std::move(levels);
-    REQUIRE(qs::check_sequence(m, s).empty());
+    REQUIRE(qs::check_sequence(m, s).has_value());
     return s;
 }
 
@@ -124,15 +124,15 @@ TEST_CASE("the queue grows the level with the fewest nodes; ties go to the highe
 TEST_CASE("check_sequence rejects what QRRT cannot use") {
     const qs::Model m = arm_with_wall();
     qs::Sequence s{"bad", {1, 0, 2}};
-    CHECK_FALSE(qs::check_sequence(m, s).empty());
+    CHECK_FALSE(qs::check_sequence(m, s).has_value());
     s.levels = {0, 1};
-    CHECK_FALSE(qs::check_sequence(m, s).empty());  // does not end with the full robot
+    CHECK_FALSE(qs::check_sequence(m, s).has_value());  // does not end with the full robot
     s.levels = {0, 0, 2};
-    CHECK_FALSE(qs::check_sequence(m, s).empty());
+    CHECK_FALSE(qs::check_sequence(m, s).has_value());
     s.levels = {0, 7};
-    CHECK_FALSE(qs::check_sequence(m, s).empty());
+    CHECK_FALSE(qs::check_sequence(m, s).has_value());
     s.levels = {0, 2};
-    CHECK(qs::check_sequence(m, s).empty());
+    CHECK(qs::check_sequence(m, s).has_value());
 }
 
 TEST_CASE("planar arm around a box: QRRT and plain RRT") {

@@ -14,28 +14,28 @@ const char* to_string(StopReason reason) {
     return "?";
 }
 
-std::string check_sequence(const Model& model, const Sequence& sequence) {
-    if (sequence.levels.empty()) return "sequence '" + sequence.name + "' has no levels";
+Expected<void, std::string> check_sequence(const Model& model, const Sequence& sequence) {
+    if (sequence.levels.empty()) return fail("sequence '" + sequence.name + "' has no levels");
     for (std::size_t i = 0; i < sequence.levels.size(); ++i)
         if (sequence.levels[i] >= model.levels.size())
-            return "sequence '" + sequence.name + "' names level " + std::to_string(sequence.levels[i]) +
-                   ", but the model has " + std::to_string(model.levels.size());
+            return fail("sequence '" + sequence.name + "' names level " + std::to_string(sequence.levels[i]) +
+                   ", but the model has " + std::to_string(model.levels.size()));
     const Level& last = model.levels[sequence.levels.back()];
-    if (!last.full) return "sequence '" + sequence.name + "' does not end with the full robot";
+    if (!last.full) return fail("sequence '" + sequence.name + "' does not end with the full robot");
     for (std::size_t i = 1; i < sequence.levels.size(); ++i) {
         const Level& a = model.levels[sequence.levels[i - 1]];
         const Level& b = model.levels[sequence.levels[i]];
-        if (!is_quotient(a, b)) return "in sequence '" + sequence.name + "', " + a.name + " is not a strict simplification of " + b.name;
+        if (!is_quotient(a, b)) return fail("in sequence '" + sequence.name + "', " + a.name + " is not a strict simplification of " + b.name);
     }
     if (model.problem.start.size() != last.stride || model.problem.goal.size() != last.stride)
-        return "start and goal must have " + std::to_string(last.stride) + " storage coordinates";
+        return fail("start and goal must have " + std::to_string(last.stride) + " storage coordinates");
     return {};
 }
 
 namespace detail {
 
 std::vector<LevelSetup> setup_levels(const Model& model, const Sequence& sequence, const Settings& settings) {
-    assert(check_sequence(model, sequence).empty());
+    assert(check_sequence(model, sequence).has_value());
     const Level& full = model.full_level();
     std::vector<LevelSetup> out;
     out.reserve(sequence.levels.size());

@@ -37,6 +37,7 @@
 #include "engine/planner/fiber.hpp"
 #include "engine/planner/fiber_base.hpp"
 #include "engine/core/checker.hpp"
+#include "engine/core/expected.hpp"
 #include "engine/core/model.hpp"
 #include "engine/planner/motion.hpp"
 #include "engine/nearest/nearest.hpp"
@@ -84,9 +85,9 @@ struct PlanResult {
     [[nodiscard]] std::size_t waypoints() const { return stride ? path.size() / stride : 0; }
 };
 
-// Empty when `sequence` is usable: known levels, each a strict quotient of the next, ending with
-// the full robot; otherwise what is wrong.
-[[nodiscard]] std::string check_sequence(const Model& model, const Sequence& sequence);
+// Succeeds when `sequence` is usable: known levels, each a strict quotient of the next, ending
+// with the full robot; otherwise the error says what is wrong.
+[[nodiscard]] Expected<void, std::string> check_sequence(const Model& model, const Sequence& sequence);
 
 // Plans from model.problem.start to model.problem.goal through `sequence` (check_sequence must
 // accept it). `stop`, when given, ends the run as Interrupted within one iteration of being set.

@@ -93,7 +93,7 @@ RunOutcome run_problem(const GenProblem& p, const std::string& text, const RunOp
 
     const Settings& settings = model.problem.settings;
     for (const Sequence& seq : model.problem.sequences) {
-        if (std::string e = check_sequence(model, seq); !e.empty()) return fail(o, "sequence", seq.name + ": " + e);
+        if (auto ok = check_sequence(model, seq); !ok) return fail(o, "sequence", seq.name + ": " + ok.error());
         for (const auto& L : detail::setup_levels(model, seq, settings)) {
             const double d = distance(L.metric, L.goal.data(), L.goal.data());
             if (!(d < detail::kGoalTolerance))

@@ -55,7 +55,7 @@ std::vector<BenchSequence> all_sequences(const Model& model) {
         for (std::uint16_t l = 0; l < J; ++l)
             if (mask & (1u << l)) levels.push_back(l);
         levels.push_back(full);
-        if (!check_sequence(model, Sequence{"", levels}).empty()) continue;
+        if (!check_sequence(model, Sequence{"", levels})) continue;
         subsets.push_back(std::move(levels));
     }
     std::stable_sort(subsets.begin(), subsets.end(), [](const auto& a, const auto& b) {

@@ -33,11 +33,11 @@ struct Executor::Worker {
     std::unique_ptr<CertifiedChecker> fine;  // over *fcl
 };
 
-// Empty when the path in the result file `file` joins start and goal collision-free at the fine
-// resolution (what `qsplan verify` checks); else what is wrong with it.
-std::string verify_path(const Model& model, const std::string& file) {
+// Succeeds when the path in the result file `file` joins start and goal collision-free at the fine
+// resolution (what `qsplan verify` checks); else the error says what is wrong with it.
+Expected<void, std::string> verify_path(const Model& model, const std::string& file) {
     const auto path = cli::load_path_json(file, model);
-    if (!path) return path.error();
+    if (!path) return fail(path.error());
     const Level& full = model.full_level();
     const Metric m = metric_for(full);
     FclChecker fcl(model);
@@ -47,15 +47,15 @@ std::string verify_path(const Model& model, const std::string& file) {
                                              fine_move(model)));
     if (!f) return {};
     switch (f->kind) {
-        case PathFault::Kind::Empty: return "the path is empty";
-        case PathFault::Kind::WrongStart: return "the path does not start at the start";
-        case PathFault::Kind::WrongGoal: return "the path does not end at the goal";
-        case PathFault::Kind::FirstState: return "the path's first state is in collision";
+        case PathFault::Kind::Empty: return fail(std::string("the path is empty"));
+        case PathFault::Kind::WrongStart: return fail(std::string("the path does not start at the start"));
+        case PathFault::Kind::WrongGoal: return fail(std::string("the path does not end at the goal"));
+        case PathFault::Kind::FirstState: return fail(std::string("the path's first state is in collision"));
         case PathFault::Kind::Segment: break;
     }
     const auto c = fcl.find_contact(model.levels.size() - 1, f->config.data());
-    return "segment " + std::to_string(f->segment) + " collides at state " + std::to_string(f->state) + " of " +
-           std::to_string(f->states) + (c ? ": " + describe(model, *c) : std::string());
+    return fail("segment " + std::to_string(f->segment) + " collides at state " + std::to_string(f->state) + " of " +
+           std::to_string(f->states) + (c ? ": " + describe(model, *c) : std::string()));
 }
 
 std::string ompl_levels(const BenchSequence& seq, const std::string& planner) {
@@ -194,7 +194,9 @@ std::optional<RunRecord> Executor::run_ompl(const RunSpec& spec) {
     // OMPL checks edges at the problem's resolution only; qsplan's own paths pass a re-check at ten
     // times finer (the planner's final validation), so an OMPL path must too before it counts.
     std::string fault;
-    if (!killed && j.is_object() && !j.contains("error") && j.value("solved", false)) fault = verify_path(p.model, out);
+    if (!killed && j.is_object() && !j.contains("error") && j.value("solved", false)) {
+        if (auto ok = verify_path(p.model, out); !ok) fault = ok.error();
+    }
     std::remove(out.c_str());
     if (killed || j.is_discarded() || !j.is_object() || j.contains("error")) {
         r.stop = "error";

@@ -68,7 +68,7 @@ Expected<LogWriter, std::string> LogWriter::open(const std::string& path, std::u
     return w;
 }
 
-Expected<Unit, std::string> LogWriter::append(const RunRecord& record) {
+Expected<void, std::string> LogWriter::append(const RunRecord& record) {
     const std::string line = to_json(record).dump() + '\n';
     // One write per line: with O_APPEND the line lands whole at the end (or, on a kill or a full
     // disk, as a torn tail that readers ignore).
@@ -82,7 +82,7 @@ Expected<Unit, std::string> LogWriter::append(const RunRecord& record) {
         done += static_cast<std::size_t>(n);
     }
     if (fsync(fd_) != 0) return fail("cannot sync " + path_ + ": " + std::strerror(errno));
-    return Unit{};
+    return {};
 }
 
 }  // namespace qs::bench

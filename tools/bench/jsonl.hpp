@@ -35,7 +35,7 @@ public:
     // `fresh` empties it (a new bench).
     [[nodiscard]] static Expected<LogWriter, std::string> open(const std::string& path, std::uint64_t truncate_to,
                                                               bool fresh);
-    [[nodiscard]] Expected<Unit, std::string> append(const RunRecord& record);
+    [[nodiscard]] Expected<void, std::string> append(const RunRecord& record);
 
 private:
     int fd_ = -1;

@@ -20,12 +20,12 @@ std::string ompl_log_name(const std::string& assignment) {
 Expected<std::vector<std::string>, std::string> write_outputs(const std::string& dir, const std::vector<RunRecord>& runs,
                                                               const OutputMeta& meta) {
     std::vector<std::string> written;
-    const auto put = [&](const std::string& name, const std::string& text) -> Expected<Unit, std::string> {
+    const auto put = [&](const std::string& name, const std::string& text) -> Expected<void, std::string> {
         const std::string path = dir + "/" + name;
         auto ok = write_file_atomically(path, text);
         if (!ok) return fail(ok.error());
         written.push_back(path);
-        return Unit{};
+        return {};
     };
     const Summary s = summarize(runs, meta.runs_expected);
     if (auto ok = put("summary.json", to_json(s).dump(2) + "\n"); !ok) return fail(ok.error());

@@ -34,7 +34,7 @@ bool write_all(int fd, std::string_view contents, int& err) {
 // A character device or a FIFO (`--out /dev/null`, `--out /dev/stdout`, a pipe): there is no
 // file to replace, so the text goes straight in. Renaming a regular file over it instead would
 // destroy the node (as root, /dev/null itself).
-Expected<Unit, std::string> write_directly(const std::string& path, std::string_view contents) {
+Expected<void, std::string> write_directly(const std::string& path, std::string_view contents) {
     int fd;
     do fd = ::open(path.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
     while (fd < 0 && errno == EINTR);
@@ -45,7 +45,7 @@ Expected<Unit, std::string> write_directly(const std::string& path, std::string_
         return fail(failure("write", path, err));
     }
     if (::close(fd) != 0 && errno != EINTR) return fail(failure("write", path, errno));
-    return Unit{};
+    return {};
 }
 
 // The directory part of `path` ("." for a bare name), to flush the rename.
@@ -57,7 +57,7 @@ std::string directory_of(const std::string& path) {
 
 }  // namespace
 
-Expected<Unit, std::string> write_file_atomically(const std::string& path, std::string_view contents) {
+Expected<void, std::string> write_file_atomically(const std::string& path, std::string_view contents) {
     // What is there now decides how to write: nothing or a regular file is replaced whole; a
     // symbolic link to a regular file keeps the link and replaces its target.
     std::string target = path;
@@ -115,7 +115,7 @@ Expected<Unit, std::string> write_file_atomically(const std::string& path, std::
         (void)::fsync(dir);
         ::close(dir);
     }
-    return Unit{};
+    return {};
 }
 
 }  // namespace qs

@@ -10,9 +10,7 @@
 
 namespace qs {
 
-struct Unit {};
-
 // The error names PATH, never the temporary file ("cannot write out.json: No space left on device").
-[[nodiscard]] Expected<Unit, std::string> write_file_atomically(const std::string& path, std::string_view contents);
+[[nodiscard]] Expected<void, std::string> write_file_atomically(const std::string& path, std::string_view contents);
 
 }  // namespace qs

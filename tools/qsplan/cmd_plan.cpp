@@ -57,8 +57,7 @@ struct PlanArgs {
     std::vector<Override> overrides;
 };
 
-// The error, or empty.
-std::string parse_args(Args args, PlanArgs& a) {
+Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string_view arg = args[i];
         const auto value = [&]() -> std::optional<std::string_view> {
@@ -68,46 +67,46 @@ std::string parse_args(Args args, PlanArgs& a) {
         if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
             arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--set") {
             const auto v = value();
-            if (!v) return std::string(arg) + " needs a value";
+            if (!v) return fail(std::string(arg) + " needs a value");
             if (arg == "--out") {
                 a.out = std::string(*v);
             } else if (arg == "--seed") {
                 a.seed = parse_number<std::uint64_t>(*v);
-                if (!a.seed) return "--seed takes a non-negative integer, not '" + std::string(*v) + "'";
+                if (!a.seed) return fail("--seed takes a non-negative integer, not '" + std::string(*v) + "'");
             } else if (arg == "--iterations") {
                 a.iterations = parse_number<std::uint64_t>(*v);
-                if (!a.iterations) return "--iterations takes a non-negative integer, not '" + std::string(*v) + "'";
+                if (!a.iterations) return fail("--iterations takes a non-negative integer, not '" + std::string(*v) + "'");
             } else if (arg == "--time") {
                 a.time = parse_number<double>(*v);
                 if (!a.time || !std::isfinite(*a.time) || *a.time <= 0)
-                    return "--time takes a positive number of seconds, not '" + std::string(*v) + "'";
+                    return fail("--time takes a positive number of seconds, not '" + std::string(*v) + "'");
             } else if (arg == "--sequence") {
                 a.sequence = std::string(*v);
             } else if (arg == "--checker") {
-                if (*v != "native" && *v != "fcl") return "--checker is native or fcl, not '" + std::string(*v) + "'";
+                if (*v != "native" && *v != "fcl") return fail("--checker is native or fcl, not '" + std::string(*v) + "'");
                 a.checker = std::string(*v);
             } else if (arg == "--fiber-base") {
                 a.fiber_base = parse_fiber_base(*v);
-                if (!a.fiber_base) return "--fiber-base is vertex or edge, not '" + std::string(*v) + "'";
+                if (!a.fiber_base) return fail("--fiber-base is vertex or edge, not '" + std::string(*v) + "'");
             } else if (arg == "--extend") {
                 a.extend = parse_extend(*v);
-                if (!a.extend) return "--extend is whole or partial, not '" + std::string(*v) + "'";
+                if (!a.extend) return fail("--extend is whole or partial, not '" + std::string(*v) + "'");
             } else {
                 auto o = parse_override(*v);
-                if (!o) return "--set " + std::string(*v) + ": " + o.error();
+                if (!o) return fail("--set " + std::string(*v) + ": " + o.error());
                 a.overrides.push_back(*o);
             }
         } else if (arg == "--no-simplify") {
             a.no_simplify = true;
         } else if (!arg.empty() && arg[0] == '-') {
-            return "unknown option '" + std::string(arg) + "'";
+            return fail("unknown option '" + std::string(arg) + "'");
         } else if (a.file.empty()) {
             a.file = std::string(arg);
         } else {
-            return "more than one input file ('" + a.file + "', '" + std::string(arg) + "')";
+            return fail("more than one input file ('" + a.file + "', '" + std::string(arg) + "')");
         }
     }
-    if (a.file.empty()) return "no input file";
+    if (a.file.empty()) return fail(std::string("no input file"));
     return {};
 }
 
@@ -205,7 +204,7 @@ void print_summary(const Model& m, const Sequence& seq, const Settings& st, cons
 
 int plan(Args args) {
     PlanArgs a;
-    if (const std::string err = parse_args(args, a); !err.empty()) return usage_error(err);
+    if (auto ok = parse_args(args, a); !ok) return usage_error(ok.error());
 
     // Installed first: a signal during compilation still ends the run with 130 and no file.
     const std::atomic<bool>& g_stop = install_interrupt_handlers();
@@ -245,8 +244,8 @@ int plan(Args args) {
             return 2;
         }
     }
-    if (const std::string err = check_sequence(model, *seq); !err.empty()) {
-        std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), err.c_str());
+    if (auto ok = check_sequence(model, *seq); !ok) {
+        std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), ok.error().c_str());
         return 2;
     }
 

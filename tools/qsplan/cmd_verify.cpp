@@ -68,15 +68,15 @@ Expected<std::vector<Override>, std::string> recorded_overrides(const std::strin
     return out;
 }
 
-// Empty when q lies in the level's space; else what is wrong with it.
-std::string bounds_error(const Metric& m, const double* q) {
+// Succeeds when q lies in the level's space; else the error says what is wrong with it.
+Expected<void, std::string> bounds_error(const Metric& m, const double* q) {
     char buf[160];
     for (std::size_t i = 0; i < m.stride();) {
         if (m.kind[i] == CoordKind::Quat) {
             const double n = std::sqrt(q[i] * q[i] + q[i + 1] * q[i + 1] + q[i + 2] * q[i + 2] + q[i + 3] * q[i + 3]);
             if (!(std::fabs(n - 1) <= 1e-6)) {
                 std::snprintf(buf, sizeof buf, "its rotation quaternion has norm %.9g, not 1", n);
-                return buf;
+                return fail(std::string(buf));
             }
             i += 4;
             continue;
@@ -86,7 +86,7 @@ std::string bounds_error(const Metric& m, const double* q) {
         const double tol = 1e-9 * std::max(1.0, hi - lo);
         if (!(q[i] >= lo - tol && q[i] <= hi + tol)) {
             std::snprintf(buf, sizeof buf, "coordinate %zu = %.17g is outside [%.17g, %.17g]", i, q[i], lo, hi);
-            return buf;
+            return fail(std::string(buf));
         }
         ++i;
     }
@@ -157,10 +157,9 @@ int verify(Args args) {
         return 2;
     }
     for (std::size_t w = 0; w < waypoints; ++w) {
-        const std::string err = bounds_error(m, path.data() + w * stride);
-        if (!err.empty()) {
+        if (auto ok = bounds_error(m, path.data() + w * stride); !ok) {
             std::fprintf(stderr, "qsplan verify: %s: configuration %zu is not in the space of robot `%s`: %s\n",
-                         path_file.c_str(), w, model.robot_name.c_str(), err.c_str());
+                         path_file.c_str(), w, model.robot_name.c_str(), ok.error().c_str());
             return 2;
         }
     }
