@@ -26,7 +26,6 @@
 
 namespace qs::dsl::check {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxInteger = 9007199254740992.0;  // 2^53: integers a double holds exactly
 
 inline std::string fmt(double v) {

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <random>
 #include <vector>
 
@@ -18,8 +17,6 @@
 using namespace qs;
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 np::Shape sphere(Vec3 c, double r) {
     Pose p;

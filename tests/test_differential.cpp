@@ -20,7 +20,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -38,7 +37,6 @@ using namespace qs;
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kBand = 1e-9;  // metres
 
 struct Tally {

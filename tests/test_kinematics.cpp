@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <algorithm>
-#include <numbers>
 #include <random>
 #include <vector>
 
@@ -13,8 +12,6 @@
 using namespace qs;
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 void check_vec(Vec3 a, Vec3 b, double tol = 1e-12) {
     CHECK(std::fabs(a.x - b.x) <= tol);

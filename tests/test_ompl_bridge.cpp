@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,7 +34,6 @@ namespace {
 
 using namespace qs;
 namespace ob = ompl::base;
-constexpr double kPi = std::numbers::pi;
 
 const Level& level_named(const Model& m, const std::string& name) {
     for (const Level& l : m.levels)

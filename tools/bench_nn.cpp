@@ -17,7 +17,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
-#include <numbers>
 #include <string>
 #include <vector>
 
@@ -27,7 +26,7 @@
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using qs::kPi;
 using Clock = std::chrono::steady_clock;
 
 struct Space {

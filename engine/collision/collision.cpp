@@ -10,11 +10,22 @@
 #include <vector>
 
 #include "engine/collision/broadphase.hpp"
+#include "engine/collision/collision_lanes.hpp"
 #include "engine/core/kinematics.hpp"
 #include "engine/collision/narrowphase.hpp"
 #include "engine/collision/self_pairs.hpp"
 
 namespace qs {
+
+// The lane units read shape kinds and base modes as plain bytes (collision_lanes.hpp).
+static_assert(lanes::kBox == static_cast<std::uint8_t>(ShapeKind::Box) &&
+              lanes::kSphere == static_cast<std::uint8_t>(ShapeKind::Sphere) &&
+              lanes::kCapsule == static_cast<std::uint8_t>(ShapeKind::Capsule));
+static_assert(lanes::kNone == static_cast<std::uint8_t>(BaseMode::None) &&
+              lanes::kR2 == static_cast<std::uint8_t>(BaseMode::R2) &&
+              lanes::kSE2 == static_cast<std::uint8_t>(BaseMode::SE2) &&
+              lanes::kR3 == static_cast<std::uint8_t>(BaseMode::R3) &&
+              lanes::kSE3 == static_cast<std::uint8_t>(BaseMode::SE3));
 
 namespace {
 
@@ -113,8 +124,8 @@ struct NativeChecker::Impl {
     std::vector<std::uint32_t> pairs_begin, pairs_end;
     // Per level, read on every query: whether it takes the planar path (planar_path) and where
     // its joint coordinates start (joint_offset).
-    static constexpr std::uint8_t kPlanarNever = 0, kPlanarAlways = 1, kPlanarIfFlatBase = 2;
-    std::vector<std::uint8_t> level_planar;
+    enum class Planar : std::uint8_t { Never, Always, IfFlatBase };
+    std::vector<Planar> level_planar;
     std::vector<std::uint8_t> level_joint_offset;
     // A fixed base's first link, per level (init_first_link): the cells of its joint's range in
     // which an end point of one of the link's bodies certainly lies inside an obstacle box or
@@ -227,9 +238,9 @@ struct NativeChecker::Impl {
             planar_fk = planar_fk && b.kind[i] != ShapeKind::Box && local_a[i].z == 0 && local_b[i].z == 0;
         for (const Level& l : m.levels) {
             const bool spatial_base = l.base == BaseMode::R3 || l.base == BaseMode::SE3;
-            level_planar.push_back(!planar_fk || spatial_base ? kPlanarNever
-                                   : l.base == BaseMode::None ? kPlanarIfFlatBase
-                                                              : kPlanarAlways);
+            level_planar.push_back(!planar_fk || spatial_base ? Planar::Never
+                                   : l.base == BaseMode::None ? Planar::IfFlatBase
+                                                              : Planar::Always);
             level_joint_offset.push_back(static_cast<std::uint8_t>(joint_offset(l.base)));
             std::vector<double> r(std::size_t{l.links} + 1, -1.0);
             for (std::uint32_t i = l.body_begin; i < l.body_end; ++i)
@@ -563,7 +574,7 @@ struct NativeChecker::Impl {
         lm.pair_a = tested_pairs->a.data(), lm.pair_b = tested_pairs->b.data();
         lm.world_planar = planar;
         lm.ball = ball;
-        lm.obstacle_mode = linear ? 0 : use_masks ? 1 : 2;
+        lm.obstacle_mode = linear ? lanes::ObstacleMode::Scan : use_masks ? lanes::ObstacleMode::Masks : lanes::ObstacleMode::Cells;
         if (use_masks) {
             ok = ok && masks.words() == 1;
             lm.masks.axes = masks.axes();
@@ -619,7 +630,7 @@ struct NativeChecker::Impl {
             lq.pair_scratch = lane_pair_scratch.back().data();
             lq.joint_offset = static_cast<std::uint32_t>(joint_offset(l.base));
             lq.reach = reach[lane_query.size()].data();
-            lq.fixed_clear = -1;
+            lq.fixed_clear = lanes::FixedClear::NotFixed;
             lq.stride = l.stride;
             lq.scratch = lane_scratch;
             lq.pending_index = lane_pending_index.data();
@@ -701,7 +712,9 @@ struct NativeChecker::Impl {
         if (lq.base == static_cast<std::uint8_t>(BaseMode::None)) {  // only a fixed base reads its pose
             if (ball && !obstacles.empty())
                 lq.fixed_clear = (planar_batch ? fixed_base_ball_clear<true>(m, level_index)
-                                               : fixed_base_ball_clear<false>(m, level_index)) ? 1 : 0;
+                                               : fixed_base_ball_clear<false>(m, level_index))
+                                  ? lanes::FixedClear::Yes
+                                  : lanes::FixedClear::No;
             const Pose& t = m.chain.base_pose;
             std::copy(t.rot.m, t.rot.m + 9, lane_model.base_rot);
             lane_model.base_pos[0] = t.pos.x, lane_model.base_pos[1] = t.pos.y, lane_model.base_pos[2] = t.pos.z;
@@ -881,8 +894,8 @@ struct NativeChecker::Impl {
     // Whether the level takes the planar path (the fixed base pose is read per call: callers
     // may move it between queries).
     bool planar_path(const Model& m, std::size_t level_index) const {
-        const std::uint8_t p = level_planar[level_index];
-        return p == kPlanarAlways || (p == kPlanarIfFlatBase && flat(m.chain.base_pose));
+        const Planar p = level_planar[level_index];
+        return p == Planar::Always || (p == Planar::IfFlatBase && flat(m.chain.base_pose));
     }
 
     // Forward kinematics fused with the obstacle test: each link frame is computed when its

@@ -9,7 +9,6 @@
 #include <span>
 #include <string>
 
-#include "engine/collision/collision_lanes.hpp"
 #include "engine/core/checker.hpp"
 #include "engine/core/model.hpp"
 #include "engine/core/simd.hpp"

@@ -21,6 +21,19 @@ namespace qs::lanes {
 // path broadcasts their boxes once per call.
 constexpr std::uint32_t kLinearObstacles = 8;
 
+// ShapeKind and BaseMode (engine/core/model.hpp) as the lanes read them from plain bytes;
+// collision.cpp asserts that they agree.
+constexpr std::uint8_t kBox = 0, kSphere = 1, kCapsule = 2;  // ShapeKind
+constexpr std::uint8_t kNone = 0, kR2 = 1, kSE2 = 2, kR3 = 3, kSE3 = 4;  // BaseMode
+
+// How a body's obstacles are found (Model::obstacle_mode). Scan: every obstacle is tested in the
+// lanes (few of them). Masks: the candidates of the lanes' union box (AxisMasks), tested in the
+// lanes. Cells: per lane, the obstacles listed in the cell of the body's ball centre (`near`).
+enum class ObstacleMode : std::uint8_t { Scan = 0, Masks = 1, Cells = 2 };
+
+// Query::fixed_clear: for a fixed base, whether its frame-0 reach ball is clear of every obstacle.
+enum class FixedClear : int { NotFixed = -1, No = 0, Yes = 1 };
+
 inline constexpr std::size_t kMaxLanes = 8;
 inline constexpr std::size_t kBoxFields = 6;
 
@@ -109,12 +122,10 @@ struct Model {
     double base_rot[9], base_pos[3];  // a fixed base's pose (read per call: callers may move it)
     bool world_planar;   // NativeChecker::Impl::planar
     bool ball;           // few enough obstacles for the reach-ball test
-    // How a body's obstacles are found: 0 every obstacle is tested in the lanes (few of them);
-    // 1 the candidates of the lanes' union box (AxisMasks), tested in the lanes; 2 per lane, the
-    // obstacles listed in the cell of the body's ball centre (`near`). Plane scenes beyond the
-    // masks (the grid) take the scalar path: the union box of distant lanes holds too many
-    // candidates, and a grid query per lane cost more than the lanes saved.
-    std::uint8_t obstacle_mode;
+    // How a body's obstacles are found. Plane scenes beyond the masks (the grid) take the scalar
+    // path: the union box of distant lanes holds too many candidates, and a grid query per lane
+    // cost more than the lanes saved.
+    ObstacleMode obstacle_mode;
     Masks masks;
     Near near;
     void* context;  // the NativeChecker::Impl, for the callbacks
@@ -134,7 +145,7 @@ struct Query {
     const std::uint32_t* pair_scratch;
     std::uint32_t joint_offset;
     const double* reach;  // per frame of the level
-    int fixed_clear;      // fixed base: whether its frame-0 ball is clear (0, 1); else -1
+    FixedClear fixed_clear;
     const double* configs;
     std::size_t count, stride;
     double* scratch;            // kScratchDoubles(bodies) doubles, 64-byte aligned

@@ -28,8 +28,6 @@ typedef double vd_alias __attribute__((vector_size(W * 8), may_alias));
 using Bits = unsigned;
 constexpr Bits kAllLanes = (1u << W) - 1;
 
-constexpr std::uint8_t kBox = 0, kSphere = 1, kCapsule = 2;  // ShapeKind
-constexpr std::uint8_t kNone = 0, kR2 = 1, kSE2 = 2, kR3 = 3, kSE3 = 4;  // BaseMode
 constexpr double kSlack = 1 + 1e-12;  // np::kSlack
 
 // The intrinsics give one broadcast (from memory or a register); GCC 12 builds the loop's
@@ -752,16 +750,16 @@ inline bool box4_meets(const LaneBox& b, const double* o) {
 template <bool kPlanar, bool kAll>
 [[gnu::always_inline]] inline Bits hit_obstacle(const Model& m, const Body& b, const vd_alias* s, Bits lanes) {
     const Bits start = lanes;
-    if (m.obstacle_mode == 0 && !m.group_count) {
+    if (m.obstacle_mode == ObstacleMode::Scan && !m.group_count) {
         for (std::uint32_t k = 0; k < m.obstacle_count && lanes; ++k) test_obstacle<kPlanar, kAll>(m, b, s, k, lanes);
-    } else if (m.obstacle_mode == 0) {
+    } else if (m.obstacle_mode == ObstacleMode::Scan) {
         for (std::uint32_t g = 0; g < m.group_count && lanes; ++g) {
             const std::uint32_t first = m.group_begin[g], end = m.group_begin[g + 1];
             if (end - first > 1 && !(box_meets<kPlanar>(m, s, m.obstacle_count + g) & lanes)) continue;
             for (std::uint32_t j = first; j < end && lanes; ++j)
                 test_obstacle<kPlanar, kAll>(m, b, s, m.group_member[j], lanes);
         }
-    } else if (m.obstacle_mode == 2) {
+    } else if (m.obstacle_mode == ObstacleMode::Cells) {
         // Lane by lane, lowest first: a lane's first hit decides it (and, unless kAll, the
         // block's answer). The centre as
         // NativeChecker::Impl::centre computes it, its cell as NearCells::cell_of, in the lanes.
@@ -1003,7 +1001,7 @@ inline Outcome<kAll> block2(const Model& m, const Query& q, std::size_t c0) {
     if (q.base == kNone) {
         f = {splat(m.base_rot[0]), splat(m.base_rot[1]), splat(m.base_rot[3]), splat(m.base_rot[4]),
              splat(m.base_pos[0]), splat(m.base_pos[1])};
-        if (q.fixed_clear == 1) clear0 = kAllLanes;
+        if (q.fixed_clear == FixedClear::Yes) clear0 = kAllLanes;
     } else {  // R2, SE2
         c.load_pair(0, f.x, f.y);
         if (q.base == kR2) f.m0 = splat(1), f.m1 = splat(0), f.m3 = splat(0), f.m4 = splat(1);
@@ -1060,7 +1058,7 @@ inline Outcome<kAll> block3(const Model& m, const Query& q, std::size_t c0) {
     if (m.obstacle_count == 0) {
         clear0 = kAllLanes;
     } else if (m.ball && kStage != kPastBall) {
-        if (q.base == kNone) clear0 = q.fixed_clear == 1 ? kAllLanes : 0;
+        if (q.base == kNone) clear0 = q.fixed_clear == FixedClear::Yes ? kAllLanes : 0;
         else clear0 = base_ball_clear(m, q, q0, q1, q2);
     }
     if (!has_pairs) {

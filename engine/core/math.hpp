@@ -2,8 +2,11 @@
 // Small fixed-size geometry in double precision. Hand-written rather than Eigen so that the hot
 // headers compile fast and stay plain aggregates that can live in structure-of-arrays buffers.
 #include <cmath>
+#include <numbers>
 
 namespace qs {
+
+inline constexpr double kPi = std::numbers::pi;
 
 struct Vec3 {
     double x = 0, y = 0, z = 0;

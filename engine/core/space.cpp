@@ -3,13 +3,10 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <numbers>
 
 namespace qs {
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 void add_block(Metric& m, double weight, bool quat) {
     m.block_weight.push_back(weight);

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <numbers>
 #include <utility>
 
 // The lower bound of the metric over a kd node's bounding box (in storage coordinates).
@@ -49,8 +48,7 @@ namespace qs {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kTwoPi = 2 * std::numbers::pi;
+constexpr double kTwoPi = 2 * kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr float kInfF = std::numeric_limits<float>::infinity();
 constexpr std::size_t kMaxStride = 256;  // Metric::block is 8 bits, so levels stay far below this

@@ -1,15 +1,12 @@
 #include "engine/planner/fiber.hpp"
 
 #include <cassert>
-#include <numbers>
 
 #include "engine/core/kinematics.hpp"
 
 namespace qs {
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 // Whether the smaller base keeps everything of the larger base, or only its position.
 bool base_projects(BaseMode small, BaseMode large) {

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -28,8 +27,6 @@
 namespace qs::cli {
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 int usage_error(const std::string& message) {
     std::fprintf(stderr, "qsplan verify: %s\nusage: qsplan verify FILE.qs PATH.json [--resolution R] [--set NAME=VALUE]...\n",
