@@ -3,8 +3,8 @@
 //
 // The planner re-checks every connected full-level path, and the shortcut path, at a tenth of the
 // planning resolution so that what it returns passes `qsplan verify` (FCL at that resolution).
-// With FCL alone that re-check costs 1 to 7 us a configuration and was most of a short run's solve
-// time (planar arms, KUKA: 50-90%). Here the native checker, on the model with every shape grown
+// With FCL alone that re-check was most of a short run's solve time (BENCHMARKS.md, "Versus
+// OMPL", session 5). Here the native checker, on the model with every shape grown
 // by kMargin, certifies configurations free: free there means at least kMargin clear of contact
 // in exact geometry, and FCL agrees with the native checker everywhere outside a 1e-9 band of
 // contact (tests/test_differential.cpp, 10^5 configurations of every bundled robot). Only what

@@ -44,12 +44,11 @@ namespace {
 }
 
 // A body's obstacle candidates: up to kLinearObstacles a short-circuit scan over the SoA boxes
-// (most fail on x already); up to kMaskObstacles per-axis bit masks (callgrind on kuka_iiwa.qs,
-// 15 obstacles: the scan took a third of the query); beyond, in space, NearCells (init_near: on
-// spatial_snake.qs, 100 obstacles, 2005 -> 1670 instructions per configuration on the scalar
-// path against the grid, and it lets the lane path take the scene), in a plane or when the cells
-// would be too many, the grid (two-word masks had given looser candidate sets than the grid and
-// cost 9% more per query).
+// (most fail on x already); up to kMaskObstacles per-axis bit masks (beyond a few obstacles a
+// scan is most of the query); beyond, in space, NearCells (init_near: fewer instructions than the
+// grid on the scalar path, and the lane path can take the scene), in a plane or when the cells
+// would be too many, the grid (two-word masks give looser candidate sets than the grid). The
+// measurements behind these choices: BENCHMARKS.md, "Collision throughput".
 constexpr std::size_t kLinearObstacles = lanes::kLinearObstacles;
 constexpr std::size_t kMaskObstacles = 64;
 // At most this many: the reach-ball test (a scan over every obstacle box per test).
@@ -59,8 +58,8 @@ constexpr std::uint32_t kNone = 0xffffffffu;
 
 // Self pairs (init_pairs): the clearance a proof of "apart" must keep everywhere (far above the
 // rounding of the kinematics and of the exact test), the boxes of joint angles one proof may
-// split (the proofs that succeed on the bundled robots take 100 to 6,100), and the kinematic
-// steps all proofs together may take (~50 ms).
+// split (the proofs that succeed on the bundled robots take far fewer), and the kinematic steps
+// all proofs together may take.
 constexpr double kApartTolerance = 1e-6;
 constexpr std::size_t kApartNodes = 8192;
 constexpr std::size_t kApartWork = std::size_t{1} << 21;
@@ -154,8 +153,8 @@ struct NativeChecker::Impl {
     // collides meets its obstacle sooner. Only which obstacle is tried first changes.
     std::vector<std::vector<std::uint16_t>> lane_near_items;
     std::vector<std::uint8_t> lane_level_ok;  // per level: the lane path can take it
-    // Per level, a lanes::Query with everything but the batch filled in: the per-call set-up
-    // was a sixth of narrow_passage's instructions (its calls average six configurations).
+    // Per level, a lanes::Query with everything but the batch filled in, so that a call of a few
+    // configurations does not pay for its set-up.
     std::vector<lanes::Query> lane_query;
     std::vector<std::vector<std::uint32_t>> lane_pair_scratch;  // per level: lanes::Query::pair_scratch
     std::vector<std::uint32_t> lane_pending_index;  // lanes::Query::pending_index
@@ -261,8 +260,7 @@ struct NativeChecker::Impl {
     // `pairs`: each level's self pairs but those that prove_apart (self_pairs.hpp) shows can
     // never touch within the joint limits (configurations beyond them are outside the model; the
     // planner's samples, steps and shortcuts stay within). On spatial_snake.qs it takes all six
-    // of the full robot's, which no sample had ever hit and whose tests cost ~9% of a query. The
-    // proofs share a budget of kinematic steps (long chains have many pairs, each over many
+    // of the full robot's. The proofs share a budget of kinematic steps (long chains have many pairs, each over many
     // links); past it the pairs stay. With none proven, the model's own pairs are used, uncopied.
     void init_pairs(const Model& m) {
         std::map<std::pair<std::uint32_t, std::uint32_t>, bool> apart;  // levels share pairs

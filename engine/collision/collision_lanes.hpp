@@ -17,8 +17,8 @@
 
 namespace qs::lanes {
 
-// Up to this many obstacles the checker scans them all (Model::obstacle_mode 0), and the lane
-// path broadcasts their boxes once per call.
+// Up to this many obstacles the checker scans them all (ObstacleMode::Scan), and the lane path
+// broadcasts their boxes once per call.
 constexpr std::uint32_t kLinearObstacles = 8;
 
 // ShapeKind and BaseMode (engine/core/model.hpp) as the lanes read them from plain bytes;
@@ -71,7 +71,7 @@ struct Shape {
     double a[3], b[3];
 };
 
-// NearCells (broadphase.hpp) in plain form: obstacle_mode 2. One grid, and per class of body
+// NearCells (broadphase.hpp) in plain form: ObstacleMode::Cells. One grid, and per class of body
 // radius (Body::near_class) the lists of the obstacles near each cell for that radius.
 inline constexpr std::size_t kNearClasses = 4;
 struct Near {
@@ -88,7 +88,7 @@ struct Near {
     const double* box4;
 };
 
-// AxisMasks (broadphase.hpp) of one word in plain form: obstacle_mode 1.
+// AxisMasks (broadphase.hpp) of one word in plain form: ObstacleMode::Masks.
 struct Masks {
     int axes;  // 2: a plane scene, z left out
     double lo[3], inv[3];
@@ -103,14 +103,13 @@ struct Model {
     const Obstacle* obstacles;
     std::uint32_t obstacle_count;
     const double *olx, *oly, *olz, *ohx, *ohy, *ohz;  // obstacle boxes, SoA
-    // With obstacle_mode 0, the same boxes broadcast: field f (lo x, hi x, lo y, hi y, lo z,
+    // With ObstacleMode::Scan, the same boxes broadcast: field f (lo x, hi x, lo y, hi y, lo z,
     // hi z) of obstacle k is kMaxLanes copies at boxes + (k * kBoxFields + f) * kMaxLanes,
     // 64-byte aligned. AVX2 compares take a full vector from memory but no broadcast operand,
-    // and broadcasting once per call was a sixth of the planar snake's instructions and a tenth
-    // of narrow_passage's. Else null: the masks' candidates are scattered, and kuka_iiwa.qs ran
-    // ~3% slower from the table than with a broadcast per use (the same instruction count).
+    // so the boxes are broadcast once per call instead of once per use. Else null: the masks'
+    // candidates are scattered, and a broadcast per use serves them better than the table.
     const double* boxes;
-    // With obstacle_mode 0 the obstacles are tested in groups of up to two neighbours in x: the
+    // With ObstacleMode::Scan the obstacles are tested in groups of up to two neighbours in x: the
     // group's union box first (box number obstacle_count + g in `boxes`), then its members
     // group_member[group_begin[g] .. group_begin[g + 1]). A body box that meets no member's box
     // misses the union box too (the same comparisons), so only the work changes: on

@@ -578,7 +578,7 @@ template <bool kPlanar, bool kAll = false>
 }
 
 // exact_obstacle for one lane l of a sphere or capsule body against a box in space, in scalar
-// code: obstacle_mode 2 tests lane by lane, and the vector form spent a register's work on one
+// code: ObstacleMode::Cells tests lane by lane, and the vector form spent a register's work on one
 // lane. The stages of np::segment_box_within_radii up to its piecewise minimisation (which the
 // scalar function itself decides), each with the same operations, the end point test moved
 // first.
@@ -597,7 +597,7 @@ inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std:
             lb[i] = o.rot[i] * wb[0] + o.rot[3 + i] * wb[1] + o.rot[6 + i] * wb[2];
         }
     }
-    // The end point test first: on spatial_snake.qs it decides 59% of the pairs that get here
+    // The end point test first: on spatial_snake.qs it decides most of the pairs that get here
     // (all of them hits) and needs no division. Every stage is certain (the sphere shortcuts
     // and the slab test by their 1e-12 slack, the end point test exactly), so their order
     // changes no verdict: a pair one stage decides, no other stage decides the other way.
@@ -640,8 +640,8 @@ inline bool exact_box_one(const Model& m, const Body& b, const vd_alias* s, std:
 // lane from the lowest hit up.
 // kPlanar: every box, the bodies' (place_body2) and the obstacles', spans z = 0
 // (NativeChecker::Impl::planar), so the z overlap is certain.
-// exact_obstacle<false> out of line, as it was before the planar shortcuts were inlined: inline,
-// kuka_iiwa.qs ran ~2% slower at the same instruction count.
+// exact_obstacle<false> stays out of line: inlined, it made the block slower at the same
+// instruction count (BENCHMARKS.md, "Collision throughput").
 template <bool kAll>
 [[gnu::noinline]] inline Bits exact_obstacle3(const Model& m, const Body& b, const vd_alias* s, std::uint32_t k, Bits lanes) {
     return exact_obstacle<false, kAll>(m, b, s, k, lanes);
@@ -803,7 +803,7 @@ template <bool kPlanar, bool kAll>
     } else {
         // The candidates of the lanes' union box (any box holding theirs gives a superset; the
         // lanes' own boxes are tested in test_obstacle), reduced across the register in log2(W)
-        // shuffles rather than lane by lane (a sixth of kuka_iiwa.qs's instructions).
+        // shuffles rather than lane by lane.
         // A NaN lane is left out as the lane by lane loop left it out (its box tests fail).
         vi bit = {};
         for (int l = 0; l < W; ++l) bit[l] = 1LL << l;
@@ -1138,8 +1138,8 @@ std::size_t all_sieved(const Model& m, const Query& q, std::uint8_t* in_collisio
     for (std::size_t c0 = 0; c0 < q.count;) {
         std::size_t open = 0;
         for (; c0 < q.count && open + W <= kSieveChunk; c0 += W) {
-            // The blocks' frame-0 ball test here rather than in a block that stops after it: that
-            // cost ~25% more on narrow_passage.qs (a call and a block's set-up).
+            // The blocks' frame-0 ball test here rather than in a block that stops after it: a
+            // configuration the ball clears costs no call and no block set-up.
             const Configs c(q, c0);
             vd x, y;
             c.load_pair(0, x, y);

@@ -136,8 +136,8 @@ inline double local_segment_box_sq(Vec3 p0, Vec3 p1, Vec3 h, double limit_sq) {
 // "apart": the distance along the axis bounds the true distance from below, and the tolerance,
 // 1e-9 of the coordinates' scale, is ~10^6 times the rounding here (the axis as computed, the
 // segment's extent along it) and in local_segment_box_sq's own result, which would therefore
-// exceed limit^2 too. It only saves the piecewise minimisation: on spatial_snake.qs 71% of the
-// capsule-wall pairs that reach it, all of them grazing misses past an edge of a wall.
+// exceed limit^2 too. It only saves the piecewise minimisation, for the grazing misses past an
+// edge of a wall that most of spatial_snake.qs's capsule-wall pairs reaching it are.
 inline bool local_segment_box_cross_apart(Vec3 p0, Vec3 p1, Vec3 h, double limit) {
     const double a[3] = {p0.x, p0.y, p0.z}, b[3] = {p1.x, p1.y, p1.z}, hh[3] = {h.x, h.y, h.z};
     double scale = limit;

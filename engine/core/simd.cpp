@@ -43,12 +43,11 @@ bool from_environment(SimdIsa& isa) {
 
 SimdIsa default_simd() {
     static const SimdIsa chosen = [] {
-        // AVX2 even where AVX-512 runs: on the AMD EPYC this was measured on (family 26, Zen 5;
-        // earlier notes called it Zen 4), 8 lanes were slower than 4 on most bundled robots for
-        // first_collision (a batch that stops at a hit wastes more of 8 lanes than of 4).
-        // QS_SIMD=avx512 selects them.
-        // Without AVX2 the scalar path: SSE2's 2 lanes ran more instructions per configuration
-        // than it on every bundled robot (QS_SIMD=sse2 still selects them).
+        // AVX2 even where AVX-512 runs: a batch that stops at a hit wastes more of 8 lanes than
+        // of 4, and first_collision's batches mostly stop early (BENCHMARKS.md, "Collision
+        // throughput"). QS_SIMD=avx512 selects them.
+        // Without AVX2 the scalar path: SSE2's 2 lanes run more instructions per configuration
+        // than it (QS_SIMD=sse2 still selects them).
         SimdIsa isa = simd_supported(SimdIsa::Avx2) ? SimdIsa::Avx2 : SimdIsa::Scalar;
         from_environment(isa);
         return isa;
@@ -58,9 +57,8 @@ SimdIsa default_simd() {
 
 SimdIsa default_simd_every() {
     static const SimdIsa chosen = [] {
-        // No hit ends a batch that wants every verdict, so 8 lanes waste nothing there; on that
-        // EPYC they beat 4 on kuka_iiwa.qs by ~1.3x and on the snakes by ~1.1x, and tied on the
-        // rest (BENCHMARKS.md, Collision throughput).
+        // No hit ends a batch that wants every verdict, so 8 lanes waste nothing there
+        // (BENCHMARKS.md, "Collision throughput").
         SimdIsa isa = simd_supported(SimdIsa::Avx512) ? SimdIsa::Avx512 : default_simd();
         from_environment(isa);
         return isa;

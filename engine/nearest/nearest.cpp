@@ -843,8 +843,8 @@ inline void offer_kept(const float* keys, std::uint32_t count, float m, const Th
 }
 
 // The kd-tree's leaves: the same keys as nearest_keys' kernel, but inline and with the stride
-// fixed, eight slots at a time up to the leaf's count; calling the out-of-line kernel per leaf
-// (with either instruction set) made queries on trees of 3000 to 10^4 nodes 10 to 37% slower.
+// fixed, eight slots at a time up to the leaf's count: inline, because a call to the out-of-line
+// kernel per leaf costs more than a leaf's keys (BENCHMARKS.md, "Nearest neighbours").
 template <std::size_t N>
 struct JointsFloat {
     using Exact = Kernel<0, 0, false, N>;

@@ -57,7 +57,7 @@ public:
     bool set_simd(SimdIsa isa);
     [[nodiscard]] SimdIsa simd() const { return isa_; }
 
-    static constexpr std::uint32_t kBucket = 32;     // ids per leaf (8 and 16 measured no faster)
+    static constexpr std::uint32_t kBucket = 32;     // ids per leaf (BENCHMARKS.md, "Nearest neighbours")
     // Joint-only levels: up to flat_max_ inserted ids (erased ones included; 64 x stride^2 with
     // the AVX2 kernel, 16 x stride^2 with SSE2, at most kFlatMax), queries scan the flat float
     // copy instead of the kd-tree.
