@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "engine/qrrt.hpp"
+#include "engine/planner/qrrt.hpp"
 #include "support/toy_models.hpp"
 #include "tools/bench/enumerate.hpp"
 #include "tools/bench/plan.hpp"
@@ -30,7 +30,7 @@ void check_enumeration(const Model& m, std::size_t J) {
             CHECK(s.levels[i - 1] < s.levels[i]);
             CHECK(s.dims[i - 1] < s.dims[i]);  // strictly nested: each a strict simplification of the next
         }
-        CHECK(check_sequence(m, s.as_sequence()).empty());
+        CHECK(check_sequence(m, s.as_sequence()).has_value());
         CHECK(s.level_names.size() == s.levels.size());
     }
     CHECK(distinct.size() == seqs.size());

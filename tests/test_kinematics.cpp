@@ -3,18 +3,15 @@
 
 #include <cmath>
 #include <algorithm>
-#include <numbers>
 #include <random>
 #include <vector>
 
-#include "engine/kinematics.hpp"
+#include "engine/core/kinematics.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;
 
 namespace {
-
-constexpr double kPi = std::numbers::pi;
 
 void check_vec(Vec3 a, Vec3 b, double tol = 1e-12) {
     CHECK(std::fabs(a.x - b.x) <= tol);

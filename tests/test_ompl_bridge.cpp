@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,8 +24,8 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "dsl/frontend.hpp"
-#include "engine/qrrt.hpp"
-#include "engine/space.hpp"
+#include "engine/planner/qrrt.hpp"
+#include "engine/core/space.hpp"
 #include "tests/support/toy_models.hpp"
 #include "tools/ompl/run.hpp"
 #include "tools/ompl/spaces.hpp"
@@ -35,7 +34,6 @@ namespace {
 
 using namespace qs;
 namespace ob = ompl::base;
-constexpr double kPi = std::numbers::pi;
 
 const Level& level_named(const Model& m, const std::string& name) {
     for (const Level& l : m.levels)
@@ -457,7 +455,7 @@ TEST_CASE("every bundled robot and every sequence qsplan plans has its OMPL form
             for (std::size_t k = 0; k < J; ++k)
                 if (mask & (1u << k)) seq.levels.push_back(static_cast<std::uint16_t>(k));
             seq.levels.push_back(static_cast<std::uint16_t>(J));
-            if (!qs::check_sequence(*model, seq).empty()) continue;
+            if (!qs::check_sequence(*model, seq)) continue;
             ++accepted;
             const auto ok = ompl_bridge::check_sequence(*model, seq.levels);
             CHECK_MESSAGE(ok.has_value(), (ok ? std::string() : ok.error()));

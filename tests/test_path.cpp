@@ -6,10 +6,11 @@
 #include <span>
 #include <vector>
 
-#include "engine/path.hpp"
-#include "engine/rng.hpp"
-#include "engine/space.hpp"
-#include "engine/tree.hpp"
+#include "engine/core/checker.hpp"
+#include "engine/planner/path.hpp"
+#include "engine/core/rng.hpp"
+#include "engine/core/space.hpp"
+#include "engine/planner/tree.hpp"
 #include "tests/support/toy_models.hpp"
 
 namespace {
@@ -28,6 +29,7 @@ struct DiskChecker {
     }
     std::uint64_t checks() const { return n; }
 };
+static_assert(qs::CollisionChecker<DiskChecker>);
 
 qs::Metric plane_metric() {
     static const qs::Model arm = qs::toy::planar_arm(2, 0.5, 0.02, 3, {});

@@ -17,17 +17,16 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
-#include <numbers>
 #include <string>
 #include <vector>
 
-#include "engine/nearest.hpp"
-#include "engine/rng.hpp"
-#include "engine/space.hpp"
+#include "engine/nearest/nearest.hpp"
+#include "engine/core/rng.hpp"
+#include "engine/core/space.hpp"
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using qs::kPi;
 using Clock = std::chrono::steady_clock;
 
 struct Space {

@@ -12,12 +12,12 @@
 #include "dsl/source.hpp"
 #include "dsl/syntax.hpp"
 #include "dsl/token.hpp"
-#include "engine/certified_checker.hpp"
-#include "engine/collision.hpp"
-#include "engine/fcl_checker.hpp"
-#include "engine/motion.hpp"
-#include "engine/qrrt.hpp"
-#include "engine/space.hpp"
+#include "engine/collision/certified_checker.hpp"
+#include "engine/collision/collision.hpp"
+#include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/motion.hpp"
+#include "engine/planner/qrrt.hpp"
+#include "engine/core/space.hpp"
 #include "tests/support/model_equal.hpp"
 #include "tests/support/problem_check.hpp"
 
@@ -93,7 +93,7 @@ RunOutcome run_problem(const GenProblem& p, const std::string& text, const RunOp
 
     const Settings& settings = model.problem.settings;
     for (const Sequence& seq : model.problem.sequences) {
-        if (std::string e = check_sequence(model, seq); !e.empty()) return fail(o, "sequence", seq.name + ": " + e);
+        if (auto ok = check_sequence(model, seq); !ok) return fail(o, "sequence", seq.name + ": " + ok.error());
         for (const auto& L : detail::setup_levels(model, seq, settings)) {
             const double d = distance(L.metric, L.goal.data(), L.goal.data());
             if (!(d < detail::kGoalTolerance))
