@@ -80,7 +80,14 @@ Expected<void, std::string> write_file_atomically(const std::string& path, std::
     std::string tmp;
     int fd = -1;
     for (int attempt = 0; fd < 0 && attempt < 100; ++attempt) {
-        tmp = target + ".tmp." + std::to_string(::getpid()) + (attempt ? "." + std::to_string(attempt) : "");
+        // Appended piece by piece: `"." + std::to_string(n)` trips a GCC 12 -Wrestrict false positive.
+        tmp = target;
+        tmp += ".tmp.";
+        tmp += std::to_string(::getpid());
+        if (attempt) {
+            tmp += '.';
+            tmp += std::to_string(attempt);
+        }
         fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
         if (fd < 0 && errno != EEXIST && errno != EINTR) return fail(failure("create", path, errno));
     }
