@@ -5,11 +5,22 @@ add_executable(qsplan
   qsplan/cmd_plan.cpp
   qsplan/cmd_verify.cpp
   qsplan/cmd_render.cpp
+  qsplan/render_html.cpp
+  qsplan/viewer_data.cpp
   qsplan/cmd_bench.cpp
   qsplan/endpoints.cpp
   qsplan/interrupt.cpp
 )
 target_link_libraries(qsplan PRIVATE qs_bench qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
+# The viewer page's own HTML and JavaScript (render_html.cpp), compiled in as strings; editing
+# them re-runs CMake. three.js is not among them: it is read from libjs-three when a page is made.
+set(QS_VIEWER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/qsplan/viewer/page.html ${CMAKE_CURRENT_SOURCE_DIR}/qsplan/viewer/viewer.js)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${QS_VIEWER_SOURCES}
+             ${CMAKE_CURRENT_SOURCE_DIR}/qsplan/viewer/viewer_assets.hpp.in)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/qsplan/viewer/page.html QS_VIEWER_PAGE)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/qsplan/viewer/viewer.js QS_VIEWER_SCRIPT)
+configure_file(qsplan/viewer/viewer_assets.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/tools/qsplan/viewer_assets.hpp @ONLY)
+target_include_directories(qsplan PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # `qsplan bench` (docs/bench.md): enumeration, sweeps, runs log, stats, OMPL log, plots, pool.
 add_library(qs_bench STATIC

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(cmake ninja-build g++ clang-14 libclang-rt-14-dev
           libeigen3-dev libccd-dev libfcl-dev nlohmann-json3-dev doctest-dev libexpected-dev
-          libompl-dev ompl-demos parallel python3)
+          libompl-dev ompl-demos parallel python3 libjs-three chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

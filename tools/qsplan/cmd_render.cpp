@@ -1,5 +1,6 @@
-// qsplan render FILE.qs [--path PATH.json] [--set NAME=VALUE]... -o SCENE.svg
+// qsplan render FILE.qs [--path PATH.json] [--set NAME=VALUE]... -o SCENE.svg | SCENE.html
 //
+// An output ending in .html gets the interactive 3D viewer (render_html.hpp); any other the SVG:
 // Draws the scene as the paper's figures do: the obstacles, the robot at its start (green) and
 // goal (red), the path as a sequence of robot poses, and below it one small panel per quotient
 // space with that level's robot at the projected start and goal (figures 3, 5 and 9). Spatial
@@ -18,6 +19,7 @@
 #include "engine/space.hpp"
 #include "tools/qsplan/commands.hpp"
 #include "tools/qsplan/path_json.hpp"
+#include "tools/qsplan/render_html.hpp"
 
 namespace qs::cli {
 
@@ -166,8 +168,19 @@ std::vector<double> resample(const Metric& metric, const std::vector<double>& pa
     return out;
 }
 
+// Whole or untouched (engine/atomic_file.hpp), for both kinds of picture.
+int write_output(const std::string& file, const std::string& text) {
+    auto written = write_file_atomically(file, text);
+    if (!written) {
+        std::fprintf(stderr, "qsplan render: %s\n", written.error().c_str());
+        return 2;
+    }
+    std::printf("wrote %s\n", file.c_str());
+    return 0;
+}
+
 int usage(const char* why) {
-    std::fprintf(stderr, "qsplan render: %s\nusage: qsplan render FILE.qs [--path PATH.json] [--set NAME=VALUE] -o SCENE.svg\n",
+    std::fprintf(stderr, "qsplan render: %s\nusage: qsplan render FILE.qs [--path PATH.json] [--set NAME=VALUE] -o SCENE.svg|SCENE.html\n",
                  why);
     return 2;
 }
@@ -197,7 +210,7 @@ int render(Args args) {
         }
     }
     if (file.empty()) return usage("no .qs file given");
-    if (out_file.empty()) return usage("no output given (-o SCENE.svg)");
+    if (out_file.empty()) return usage("no output given (-o SCENE.svg or -o SCENE.html)");
 
     auto compiled = compile_file(file, options);
     if (!compiled) {
@@ -214,6 +227,23 @@ int render(Args args) {
             return 2;
         }
         path = std::move(*loaded);
+    }
+    if (out_file.size() >= 5 && out_file.compare(out_file.size() - 5, 5, ".html") == 0) {
+        std::vector<std::uint16_t> sequence = m.problem.sequences.front().levels;
+        if (!path_file.empty()) {
+            auto levels = load_sequence_json(path_file, m);
+            if (!levels) {
+                std::fprintf(stderr, "qsplan render: %s\n", levels.error().c_str());
+                return 2;
+            }
+            sequence = std::move(*levels);
+        }
+        auto page = render_html(m, path, sequence);
+        if (!page) {
+            std::fprintf(stderr, "qsplan render: %s\n", page.error().c_str());
+            return 2;
+        }
+        return write_output(out_file, *page);
     }
 
     const double world_w = m.world_upper.x - m.world_lower.x, world_h = m.world_upper.y - m.world_lower.y;
@@ -269,13 +299,7 @@ int render(Args args) {
         draw_robot(svg, f, m, level, q.data(), "#d03030", 0.6);
     }
 
-    auto written = write_file_atomically(out_file, svg.finish(width, height));
-    if (!written) {
-        std::fprintf(stderr, "qsplan render: %s\n", written.error().c_str());
-        return 2;
-    }
-    std::printf("wrote %s\n", out_file.c_str());
-    return 0;
+    return write_output(out_file, svg.finish(width, height));
 }
 
 }  // namespace qs::cli

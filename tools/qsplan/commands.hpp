@@ -12,7 +12,7 @@ using Args = std::span<const std::string_view>;
 int check(Args args);   // qsplan check FILE.qs
 int plan(Args args);    // qsplan FILE.qs [--out PATH.json] ...
 int verify(Args args);  // qsplan verify FILE.qs PATH.json
-int render(Args args);  // qsplan render FILE.qs [--path PATH.json] -o scene.svg
+int render(Args args);  // qsplan render FILE.qs [--path PATH.json] -o scene.svg | scene.html
 int bench(Args args);   // qsplan bench FILE.qs ...
 
 }  // namespace qs::cli

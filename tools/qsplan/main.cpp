@@ -15,7 +15,7 @@ constexpr const char* kUsage =
     "                      [--no-simplify] [--set NAME=VALUE]\n"
     "       qsplan check FILE.qs [--set NAME=VALUE]\n"
     "       qsplan verify FILE.qs PATH.json\n"
-    "       qsplan render FILE.qs [--path PATH.json] -o SCENE.svg\n"
+    "       qsplan render FILE.qs [--path PATH.json] -o SCENE.svg|SCENE.html\n"
     "       qsplan bench FILE.qs [options]   (qsplan bench --help)\n";
 
 }  // namespace

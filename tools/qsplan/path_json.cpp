@@ -8,13 +8,24 @@
 
 namespace qs::cli {
 
-Expected<std::vector<double>, std::string> load_path_json(const std::string& file, const Model& model) {
+namespace {
+
+Expected<nlohmann::json, std::string> read_json(const std::string& file) {
     std::ifstream in(file, std::ios::binary);
     if (!in) return fail(file + ": cannot read the file");
     std::stringstream buffer;
     buffer << in.rdbuf();
-    const nlohmann::json doc = nlohmann::json::parse(buffer.str(), nullptr, /*allow_exceptions=*/false);
+    nlohmann::json doc = nlohmann::json::parse(buffer.str(), nullptr, /*allow_exceptions=*/false);
     if (doc.is_discarded()) return fail(file + ": not valid JSON");
+    return doc;
+}
+
+}  // namespace
+
+Expected<std::vector<double>, std::string> load_path_json(const std::string& file, const Model& model) {
+    auto read = read_json(file);
+    if (!read) return fail(read.error());
+    const nlohmann::json& doc = *read;
     if (!doc.is_object() || !doc.contains("path") || !doc["path"].is_array())
         return fail(file + ": no \"path\" array (expected a result written by `qsplan FILE.qs --out`)");
     const std::size_t stride = model.full_level().stride;
@@ -30,6 +41,26 @@ Expected<std::vector<double>, std::string> load_path_json(const std::string& fil
             out.push_back(v.get<double>());
         }
         ++index;
+    }
+    return out;
+}
+
+Expected<std::vector<std::uint16_t>, std::string> load_sequence_json(const std::string& file, const Model& model) {
+    auto read = read_json(file);
+    if (!read) return fail(read.error());
+    const nlohmann::json& doc = *read;
+    const nlohmann::json* names = nullptr;
+    if (doc.is_object() && doc.contains("sequence") && doc["sequence"].is_object() &&
+        doc["sequence"].contains("levels") && doc["sequence"]["levels"].is_array())
+        names = &doc["sequence"]["levels"];
+    if (!names) return model.problem.sequences.front().levels;
+    std::vector<std::uint16_t> out;
+    for (const auto& name : *names) {
+        std::size_t k = 0;
+        while (k < model.levels.size() && !(name.is_string() && name.get<std::string>() == model.levels[k].name)) ++k;
+        if (k == model.levels.size())
+            return fail(file + ": sequence level " + name.dump() + " is not a level of robot `" + model.robot_name + "`");
+        out.push_back(static_cast<std::uint16_t>(k));
     }
     return out;
 }
