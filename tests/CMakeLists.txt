@@ -130,3 +130,13 @@ if(QSPLAN_SANITIZE)
   set_tests_properties(reliability_bad_inputs reliability_faults reliability_verify_robots PROPERTIES
                        ENVIRONMENT "QS_SANITIZED=1;QS_TEST_SCALE=0.1")
 endif()
+
+# The 3D viewer (viewer): each bundled robot's page opened in headless Chromium, its errors,
+# pixels, animation and goal state checked, with negative controls (tests/viewer/viewer_test.py).
+# The sanitizer build plans fewer robots (QS_SANITIZED=1) and still opens three pages.
+add_test(NAME viewer_pages COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.py $<TARGET_FILE:qsplan>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(viewer_pages PROPERTIES LABELS "viewer" TIMEOUT 300)
+if(QSPLAN_SANITIZE)
+  set_tests_properties(viewer_pages PROPERTIES ENVIRONMENT "QS_SANITIZED=1")
+endif()

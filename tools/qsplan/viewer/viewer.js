@@ -7,15 +7,14 @@
 //   states, waypoints  how many animation states; the state index of each path waypoint
 //   length[s]          metric distance from the start along the path at state s
 // A pose is 12 numbers (x y z, then the rotation row by row); a pose list holds, per state, the
-// level's bodies in order. URL hash: #t=F shows the fraction F in [0, 1] of the path, paused;
-// #play=0 starts paused.
+// level's bodies in order. URL hash, read at load and on every change: #t=F shows the fraction F
+// in [0, 1] of the path, paused; #play=0 pauses, #play=1 plays.
 (function () {
   'use strict';
   const D = QS_DATA;
   const planar = D.world === 'plane';
   THREE.Object3D.DefaultUp.set(0, 0, 1);  // the .qs world is z-up
 
-  const params = new URLSearchParams(location.hash.slice(1));
   const view = document.getElementById('qs-view');
   const status = document.getElementById('qs-status');
   const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
@@ -195,8 +194,13 @@
   // requestAnimationFrame, which headless browsers under a virtual time budget barely call).
   const total = hasPath ? D.length[D.states - 1] : 0;
   const secondsPerPath = 8;  // at 1x
-  let along = 0, playing = hasPath && params.get('play') !== '0', index = 0;
-  if (params.has('t')) { along = total * Math.min(1, Math.max(0, Number(params.get('t')) || 0)); playing = false; }
+  let along = 0, playing = hasPath, index = 0;
+  function applyHash() {
+    const params = new URLSearchParams(location.hash.slice(1));
+    if (params.has('play')) playing = hasPath && params.get('play') !== '0';
+    if (params.has('t')) { along = total * Math.min(1, Math.max(0, Number(params.get('t')) || 0)); playing = false; }
+  }
+  applyHash();
 
   function stateAt(s) {  // the last state at or before metric length s
     let lo = 0, hi = D.states - 1;
@@ -261,6 +265,7 @@
   document.addEventListener('keydown', function (e) {
     if (e.key === ' ') { playing = !playing && hasPath; show(); e.preventDefault(); }
   });
+  window.addEventListener('hashchange', function () { applyHash(); show(); });
   window.addEventListener('resize', function () {
     camera.aspect = view.clientWidth / view.clientHeight;
     camera.updateProjectionMatrix();
