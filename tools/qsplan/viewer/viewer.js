@@ -180,7 +180,7 @@
     const sphere = contentBox().getBoundingSphere(new THREE.Sphere());
     const distance = 1.15 * sphere.radius / Math.sin((camera.fov * Math.PI / 180) / 2) + 1e-6;
     // Planar worlds: from straight above (a hair south, so that +y stays up on the screen).
-    const dir = planar ? new THREE.Vector3(0, -1e-3, 1) : new THREE.Vector3(0.9, -1.5, 0.9);
+    const dir = planar ? new THREE.Vector3(0, -1e-3, 1) : new THREE.Vector3(-1.2, 0.8, 1.1);
     camera.position.copy(sphere.center).addScaledVector(dir.normalize(), distance);
     camera.near = distance / 100;
     camera.far = distance * 100;
