@@ -22,7 +22,7 @@ target_link_libraries(qs_problem_gen PUBLIC qs_dsl qs_engine qs_fcl)
 
 # Kinematics and collision (col): unit tests and the native-vs-FCL differential test.
 qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_core qs_test_support LABEL unit)
-qs_test(test_collision SOURCES test_collision.cpp LIBS qs_collision qs_fcl qs_test_support LABEL unit)
+qs_test(test_collision SOURCES test_collision.cpp support/bvh.cpp LIBS qs_collision qs_fcl qs_test_support LABEL unit)
 qs_test(test_simd SOURCES test_simd.cpp LIBS qs_engine qs_dsl qs_test_support LABEL unit)
 # The lane path's wide translation units may define nothing but their entry points (a weak
 # inline copy built with AVX could replace the plain one program-wide).

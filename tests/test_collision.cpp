@@ -12,6 +12,7 @@
 #include "engine/core/kinematics.hpp"
 #include "engine/collision/narrowphase.hpp"
 #include "engine/collision/self_pairs.hpp"
+#include "tests/support/bvh.hpp"
 #include "tests/support/toy_models.hpp"
 
 using namespace qs;
