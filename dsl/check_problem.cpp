@@ -88,7 +88,7 @@ void Checker::problem(const Deferred& d) {
     for (const Level& l : model_.levels) level_names.push_back(l.name);
     const std::vector<Kw> allowed = {Kw::Robot, Kw::Start, Kw::Goal, Kw::Sequence, Kw::Range, Kw::GoalBias,
                                      Kw::Resolution, Kw::Time, Kw::Iterations, Kw::Seed, Kw::Simplify,
-                                     Kw::FiberBase, Kw::Extend};
+                                     Kw::FiberBase, Kw::Extend, Kw::Motion, Kw::Clearance};
     // A setting whose value is one of a few names, read by `parse`.
     const auto named_value = [&](Cursor& p, NodeId w, auto parse, auto& target, const std::string& message,
                                  const std::string& help) {
@@ -182,6 +182,26 @@ void Checker::problem(const Deferred& d) {
             case Kw::Extend:
                 return named_value(p, w, parse_extend, s.extend, "expected `whole` or `partial` after `extend`",
                                    "whole: keep a step only when all of it is free (the paper); partial: keep its free part");
+            case Kw::Motion: {
+                // `resolution` is also a keyword (the setting), so it is matched as a word here.
+                const Kw v = p.peek_word();
+                if (v == Kw::Resolution) {
+                    p.next();
+                    s.motion = Motion::Resolution;
+                    return true;
+                }
+                return named_value(p, w, parse_motion, s.motion, "expected `certified` or `resolution` after `motion`",
+                                   "certified: every edge proven free along its whole length (the default); "
+                                   "resolution: states checked a resolution apart, as OMPL does");
+            }
+            case Kw::Clearance: {
+                const auto v = positive(p, w, "the clearance", true);
+                if (v) {
+                    s.clearance = *v;
+                    clearance_at_ = t.span(w);
+                }
+                return v.has_value();
+            }
             default: {
                 const Kw v = p.peek_word();
                 if (v != Kw::On && v != Kw::Off) {
@@ -195,6 +215,9 @@ void Checker::problem(const Deferred& d) {
         }
     });
     if (!intact) return;
+    if (s.clearance > 0 && s.motion == Motion::Resolution)
+        error(clearance_at_, "a clearance needs `motion certified`: states checked a resolution apart prove no distance",
+              "remove `motion resolution`, or the clearance");
     if (have_start && have_goal && pr.start == pr.goal)
         error(goal_span, "the goal equals the start: there is nothing to plan");
     if (!have_start && std::find(seen.begin(), seen.end(), Kw::Start) == seen.end())

@@ -169,6 +169,7 @@ private:
     const std::size_t max_links_, max_obstacles_;
     DiagSink sink_;
     Span start_at_, goal_at_;  // the problem's `start` and `goal` statements
+    Span clearance_at_;         // its `clearance`, when given
     std::deque<SourceFile> files_;
     std::deque<Tree> trees_;
     std::size_t total_bytes_ = 0;

@@ -141,3 +141,12 @@ set_tests_properties(viewer_pages PROPERTIES LABELS "viewer" TIMEOUT 300)
 if(QSPLAN_SANITIZE)
   set_tests_properties(viewer_pages PROPERTIES ENVIRONMENT "QS_SANITIZED=1")
 endif()
+
+# Certified motions (issue 17): distance bounds against FCL's and a brute force, and random
+# edges against a dense check on bundled robots and generated problems.
+qs_test(test_clearance SOURCES test_clearance.cpp LIBS qs_engine qs_fcl qs_dsl LABEL unit)
+qs_test(test_certify SOURCES test_certify.cpp LIBS qs_problem_gen LABEL unit)
+set_tests_properties(test_certify PROPERTIES TIMEOUT 900)
+if(QSPLAN_SANITIZE)
+  set_tests_properties(test_certify PROPERTIES ENVIRONMENT "QS_TEST_SCALE=0.1")
+endif()

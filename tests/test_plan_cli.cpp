@@ -149,7 +149,16 @@ TEST_CASE("plan, write, verify; same seed same path") {
     Run v = run("verify " + qs + " " + out1);
     INFO(v.out);
     CHECK(v.status == 0);
-    CHECK(v.out.find("path valid:") != std::string::npos);
+    CHECK(v.out.find("path certified:") != std::string::npos);
+    // The result records how it was validated and what its certificate proves.
+    CHECK(j["motion"] == "certified");
+    CHECK(j["clearance"] == 0.0);
+    CHECK(j["certificate"]["proven_clearance"].get<double>() > 0);
+    CHECK(j["certificate"]["certified_edges"].get<double>() > 0);
+    Run vs0 = run("verify " + qs + " " + out1 + " --sampled");
+    INFO(vs0.out);
+    CHECK(vs0.status == 0);
+    CHECK(vs0.out.find("path valid:") != std::string::npos);
 
     REQUIRE(run(qs + " --out " + out2 + " --seed 4").status == 0);
     CHECK(read_json(out2)["path"] == j["path"]);
@@ -385,8 +394,12 @@ TEST_CASE("a path through a narrow gap does not graze the wall between its check
         Run r = run(qs + " --seed " + std::to_string(seed) + " --out " + out);
         INFO("seed " << seed << "\n" << r.out);
         REQUIRE(r.status == 0);
-        // A check 1000 times finer in the metric than the planner's fine check.
-        Run v = run("verify " + qs + " " + out + " --resolution 1e-6");
+        // Certified, and sampled 1000 times finer in the metric than the old fine check.
+        Run c = run("verify " + qs + " " + out);
+        INFO(c.out);
+        CHECK(c.status == 0);
+        CHECK(c.out.find("path certified:") != std::string::npos);
+        Run v = run("verify " + qs + " " + out + " --sampled --resolution 1e-6");
         INFO(v.out);
         CHECK(v.status == 0);
     }

@@ -61,7 +61,7 @@ verify() {
   local out
   out=$("$qsplan" verify "$1" "$2" 2>&1)
   local status=$?
-  if ((status == 0)) && grep -q "^path valid" <<< "$out"; then pass; verified=$((verified + 1)); else
+  if ((status == 0)) && grep -qE "^path (valid|certified)" <<< "$out"; then pass; verified=$((verified + 1)); else
     fail "qsplan verify $1 $2: exit $status: $out"; fi
 }
 verified=0

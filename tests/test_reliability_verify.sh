@@ -55,7 +55,7 @@ one() {
   if ((status == 0)); then
     out=$("$qsplan" verify "$file" "$dir/path.json" 2>&1)
     local v=$?
-    if ((v == 0)) && grep -q "^path valid" <<< "$out"; then echo "VERIFIED $file $seq: $summary; $out"
+    if ((v == 0)) && grep -qE "^path (valid|certified)" <<< "$out"; then echo "VERIFIED $file $seq: $summary; $out"
     else echo "FAIL $file $seq: solved, but qsplan verify says (exit $v): $out"; fi
   elif ((status == 1)); then
     if grep -q "^not solved: iteration limit" "$dir/stdout"; then echo "UNSOLVED $file $seq: $summary"

@@ -49,6 +49,10 @@ target_link_libraries(bench_nn PRIVATE qs_nearest)
 add_executable(bench_collision bench_collision.cpp)
 target_link_libraries(bench_collision PRIVATE qs_collision qs_fcl qs_dsl qs_test_support)
 
+# Distance throughput, the native clearance query vs FCL's distance (BENCHMARKS.md, "Certified motion").
+add_executable(bench_distance bench_distance.cpp)
+target_link_libraries(bench_distance PRIVATE qs_engine qs_fcl qs_dsl)
+
 # The OMPL comparison tool (issue 5), from Debian's libompl-dev (tools/install-deps.sh installs it).
 # Its absence is a configure error, so that its tests (test_ompl_bridge, bench_vs_ompl_test) never
 # vanish unnoticed; -DQSPLAN_WITH_OMPL=OFF builds without it on purpose. OMPL's own

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
+#include "tools/common/thread_time.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "tests/support/toy_models.hpp"
@@ -31,13 +32,6 @@
 using namespace qs;
 
 namespace {
-
-// CPU time of this thread: on a shared machine wall time also counts other processes' turns.
-double thread_seconds() {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 // Runs the whole batch through `checker`, resuming after each hit; returns {ns per config, hits}.
 // `hit_at`, when given, receives the index of every colliding configuration.

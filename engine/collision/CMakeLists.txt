@@ -6,6 +6,8 @@ add_library(qs_collision STATIC
   collision.cpp
   collision_lanes_sse2.cpp
   grown_model.cpp
+  shape_distance.cpp
+  clearance.cpp
 )
 if(QS_WIDE_LANES)
   target_sources(qs_collision PRIVATE collision_lanes_avx2.cpp collision_lanes_avx512.cpp)

@@ -5,6 +5,7 @@
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 #include <fcl/narrowphase/collision_object.h>
 
 #include <cassert>
@@ -66,6 +67,8 @@ struct FclChecker::Impl {
     std::vector<LinkStep> steps;
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
+    fcl::DistanceRequestd distance_request;
+    double nearest = INFINITY;  // distance(): the smallest distance so far
 
     // Broad-phase callback state.
     const fcl::CollisionObjectd* body = nullptr;
@@ -76,6 +79,8 @@ struct FclChecker::Impl {
         request.enable_contact = false;
         request.gjk_tolerance = 1e-9;  // see default_solver
         request.gjk_solver_type = solver == FclSolver::Libccd ? fcl::GST_LIBCCD : fcl::GST_INDEP;
+        distance_request.gjk_solver_type = request.gjk_solver_type;
+        distance_request.distance_tolerance = 1e-9;
         const Obstacles& o = m.obstacles;
         const auto add = [&](ShapeKind kind, const Pose& p, Vec3 half, double radius) {
             auto obj = std::make_unique<fcl::CollisionObjectd>(geometry(kind, half, radius), to_fcl(fcl_frame(kind, p)));
@@ -110,7 +115,30 @@ struct FclChecker::Impl {
         return true;
     }
 
-    bool collide(const Model& m, const Level& level, const double* q, Contact* contact) {
+    static bool distance_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data, double& best) {
+        auto* self = static_cast<Impl*>(data);
+        fcl::DistanceResultd res;
+        fcl::distance(o1, o2, self->distance_request, res);
+        if (res.min_distance < best) best = res.min_distance;
+        self->nearest = std::min(self->nearest, std::max(0.0, res.min_distance));
+        return best <= 0;  // contact: nothing is nearer
+    }
+
+    double distance(const Model& m, const Level& level, const double* q) {
+        place(m, level, q);
+        nearest = INFINITY;
+        for (std::uint32_t i = level.body_begin; i < level.body_end && nearest > 0; ++i)
+            manager.distance(bodies[i].get(), this, &Impl::distance_callback);
+        const SelfPairs& p = m.self_pairs;
+        for (std::uint32_t k = level.pair_begin; k < level.pair_end && nearest > 0; ++k) {
+            fcl::DistanceResultd res;
+            fcl::distance(bodies[p.a[k]].get(), bodies[p.b[k]].get(), distance_request, res);
+            nearest = std::min(nearest, std::max(0.0, res.min_distance));
+        }
+        return nearest;
+    }
+
+    void place(const Model& m, const Level& level, const double* q) {
         frames[0] = base_frame(m.chain, level, q);
         const double* joints = q + joint_offset(level.base);
         for (std::size_t j = 1; j <= level.links; ++j) next_frame(steps[j - 1], frames[j - 1], joints, frames[j]);
@@ -120,6 +148,10 @@ struct FclChecker::Impl {
             obj.setTransform(to_fcl(fcl_frame(b.kind[i], frames[b.frame[i]] * b.local[i])));
             obj.computeAABB();
         }
+    }
+
+    bool collide(const Model& m, const Level& level, const double* q, Contact* contact) {
+        place(m, level, q);
         for (std::uint32_t i = level.body_begin; i < level.body_end; ++i) {
             body = bodies[i].get();
             hit = nullptr;
@@ -177,6 +209,11 @@ std::size_t FclChecker::collisions(std::size_t level, std::span<const double> co
         hits += hit ? 1 : 0;
     }
     return hits;
+}
+
+double FclChecker::distance(std::size_t level, const double* q) {
+    ++checks_;
+    return impl_->distance(*model_, model_->levels[level], q);
 }
 
 std::optional<Contact> FclChecker::find_contact(std::size_t level, const double* q) {

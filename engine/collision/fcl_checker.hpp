@@ -34,6 +34,12 @@ public:
     // As NativeChecker::collisions: in_collision[i] for each configuration; how many collide.
     std::size_t collisions(std::size_t level, std::span<const double> configs, std::span<std::uint8_t> in_collision);
     [[nodiscard]] std::optional<Contact> find_contact(std::size_t level, const double* q);
+
+    // FCL's distance between the configuration's bodies and the obstacles and between its
+    // self-collision pairs: the smallest of them (0 in contact; +inf with nothing to measure).
+    // The reference for the native clearance query (engine/collision/clearance.hpp): FCL's
+    // broad phase over the obstacles, GJK (the checker's solver, tolerance 1e-9) per pair.
+    [[nodiscard]] double distance(std::size_t level, const double* q);
     [[nodiscard]] std::uint64_t checks() const { return checks_; }
 
 private:

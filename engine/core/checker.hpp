@@ -22,3 +22,23 @@ concept CollisionChecker = requires(C& checker, const C& const_checker, std::siz
 };
 
 }  // namespace qs
+
+namespace qs {
+
+// What certification (engine/planner/certify.hpp) asks of a clearance query: bound(level, q,
+// cap_body, body_out, cap_pair, pair_out) writes for each body i of level `level` at
+// configuration q a value body_out[i] <= min(cap_body[i], the distance from body i to the nearest
+// obstacle), and for each self-collision pair p of the level pair_out[p] <= min(cap_pair[p], the
+// distance between its bodies): lower bounds, never above the true distances. prepare(level, a,
+// reach, pair_reach) comes first for each edge from a: until the next prepare, bound() is only
+// asked about that edge's states, and only needs to be exact for what comes within reach[i] of
+// body i (pair_reach[p] for pair p) at a. NativeClearance (engine/collision/clearance.hpp)
+// satisfies it.
+template <class C>
+concept ClearanceBounds = requires(C& c, std::size_t level, const double* q, std::span<const double> cap,
+                                   std::span<double> out) {
+    { c.prepare(level, q, cap, cap) } -> std::same_as<void>;
+    { c.bound(level, q, cap, out, cap, out) } -> std::same_as<void>;
+};
+
+}  // namespace qs

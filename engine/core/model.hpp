@@ -115,6 +115,11 @@ enum class FiberBase : std::uint8_t { Vertex, Edge };
 // state (an "extend until collision" variant the paper does not use; opt-in).
 enum class Extend : std::uint8_t { Whole, Partial };
 
+// How an edge is validated (engine/planner/motion.hpp, certify.hpp): proven free with a clearance
+// along its whole length (conservative advancement), or checked at states a resolution apart,
+// as OMPL does (kept for side-by-side comparisons).
+enum class Motion : std::uint8_t { Certified, Resolution };
+
 // Planner settings; every default is documented in docs/qs-language.md.
 struct Settings {
     double range = 0;            // max step of Connect; 0: 0.2 x each level's extent
@@ -126,6 +131,8 @@ struct Settings {
     bool simplify = true;        // shortcut the final path
     FiberBase fiber_base = FiberBase::Vertex;
     Extend extend = Extend::Whole;
+    Motion motion = Motion::Certified;
+    double clearance = 0;        // Motion::Certified: the least distance kept from obstacles and bodies
 };
 
 struct Sequence {

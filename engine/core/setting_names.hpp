@@ -24,4 +24,12 @@ namespace qs {
     return std::nullopt;
 }
 
+[[nodiscard]] inline const char* to_string(Motion motion) { return motion == Motion::Resolution ? "resolution" : "certified"; }
+// "certified" or "resolution"; nullopt otherwise.
+[[nodiscard]] inline std::optional<Motion> parse_motion(std::string_view text) {
+    if (text == "certified") return Motion::Certified;
+    if (text == "resolution") return Motion::Resolution;
+    return std::nullopt;
+}
+
 }  // namespace qs

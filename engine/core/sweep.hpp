@@ -39,7 +39,26 @@ struct SweepBound {
 // The bound on how far any body point of the level moves from a to b (storage coordinates).
 [[nodiscard]] double sweep(const SweepBound& s, const double* a, const double* b);
 
-// The farthest any point of body i lies from its frame's origin.
-[[nodiscard]] double body_reach(const Bodies& bodies, std::size_t i);
+// The same bound for each body of a level on its own: body i moves at most
+//   |dp| + base_lever[i] * turn + sum_j lever[i][j] |dq_j|,
+// with lever[i][j] = 0 for the joints that do not carry body i. A body near the base moves far
+// less than the arm's tip, which is what lets certification (engine/planner/certify.hpp) take
+// long steps where the tip is far from everything.
+struct BodySweep {
+    BaseMode base = BaseMode::None;
+    std::size_t bodies = 0, dofs = 0;
+    std::vector<double> base_lever;    // per body of the level
+    std::vector<double> joint_lever;   // bodies x dofs, row by row
+    std::vector<std::uint8_t> wraps;   // per joint coordinate
+};
+
+[[nodiscard]] BodySweep body_sweep(const Model& model, const Level& level);
+
+// out[i]: the bound on how far any point of the level's body i moves from a to b.
+void body_sweeps(const BodySweep& s, const double* a, const double* b, double* out);
+
+// The farthest any point of body i lies from its frame's origin; `planar`: within the plane
+// (a planar box's z half extent, docs/qs-language.md, does not count: every axis is z there).
+[[nodiscard]] double body_reach(const Bodies& bodies, std::size_t i, bool planar = false);
 
 }  // namespace qs

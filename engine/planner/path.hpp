@@ -2,6 +2,7 @@
 // Paths: waypoints of one level back to back (the level's stride each). Extraction from a tree,
 // metric length, and shortcutting.
 #include <atomic>
+#include <concepts>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -35,9 +36,16 @@ struct ShortcutStats {
 // Random shortcuts between two points along the path, picked uniformly by arc length. A
 // shortcut p -> q replaces the stretch between them; it is kept when it is shorter and the three
 // new edges (v_i -> p, p -> q, q -> v_j+1) are valid under `motion`, so every edge of the result
-// has been validated at `motion`'s resolution. Deterministic given `rng`.
-template <CollisionChecker Checker>
-ShortcutStats shortcut(const Metric& m, MotionValidator<Checker>& motion, Checker& checker, std::vector<double>& path,
+// has been validated by `motion` (a MotionValidator, or anything whose valid(checker, a, b) says
+// whether an edge is good: the certified planner's validator). Deterministic given `rng`.
+template <class Motion, class Checker>
+concept EdgeValidator = requires(Motion& motion, Checker& checker, const double* a, const double* b) {
+    { motion.valid(checker, a, b) } -> std::same_as<bool>;
+};
+
+template <class Motion, CollisionChecker Checker>
+    requires EdgeValidator<Motion, Checker>
+ShortcutStats shortcut(const Metric& m, Motion& motion, Checker& checker, std::vector<double>& path,
                        Rng& rng, const ShortcutSettings& settings = {}, const std::atomic<bool>* stop = nullptr);
 
 // ---- implementation ----
@@ -48,8 +56,9 @@ void arc_lengths(const Metric& m, std::span<const double> path, std::vector<doub
 std::size_t locate(const std::vector<double>& cum, double s, double& t);
 }  // namespace detail
 
-template <CollisionChecker Checker>
-ShortcutStats shortcut(const Metric& m, MotionValidator<Checker>& motion, Checker& checker, std::vector<double>& path,
+template <class Motion, CollisionChecker Checker>
+    requires EdgeValidator<Motion, Checker>
+ShortcutStats shortcut(const Metric& m, Motion& motion, Checker& checker, std::vector<double>& path,
                        Rng& rng, const ShortcutSettings& settings, const std::atomic<bool>* stop) {
     ShortcutStats stats;
     const std::size_t stride = m.stride();

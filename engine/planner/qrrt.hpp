@@ -15,7 +15,13 @@
 // keeps nothing (Settings::extend Whole, as the paper and OMPL) unless Extend::Partial is asked
 // for: then it keeps its free part up to the first colliding state.
 //
-// Path safety: `qsplan verify` re-checks a path at resolution / 10 with FCL, at states between
+// Path safety, Motion::Certified (the default): every edge added to any tree is certified
+// (engine/planner/certify.hpp: proven to keep Settings::clearance from every obstacle and every
+// non-adjacent body along its whole length) after its states at the resolution pass the planning
+// checker; shortcuts are certified the same way. A connected full-level path is therefore
+// returned as it is, and its tight certificate (the clearance it proves, and where) is reported.
+//
+// Path safety, Motion::Resolution: `qsplan verify --sampled` re-checks a path at resolution / 10 with FCL, at states between
 // which no body point moves more than fine_move (engine/planner/motion.hpp). When the full level
 // connects, each edge of its tree path is re-validated at those states by the fine checker;
 // an edge that fails kills its child's subtree (lazily: flags plus erasure from the nearest
@@ -29,12 +35,14 @@
 // no virtual call per query.
 #include <algorithm>
 #include <atomic>
+#include <cassert>
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/planner/certify.hpp"
 #include "engine/planner/fiber.hpp"
 #include "engine/planner/fiber_base.hpp"
 #include "engine/core/checker.hpp"
@@ -82,6 +90,17 @@ struct PlanResult {
     bool shortcut_rejected = false;      // the fine check refused the first shortcut path (see simplify)
     std::uint32_t shortcuts = 0;         // shortcuts accepted
     double bytes_per_node = 0;           // tree + nearest index, averaged over all nodes
+    // How edges were validated; for Motion::Certified the returned path's certificate: the
+    // clearance it proves (at least the required one), where (edge and t) and between which
+    // bodies the proof is tightest (engine/planner/certify.hpp, tight mode).
+    Motion motion = Motion::Resolution;
+    double required_clearance = 0;
+    double proven_clearance = 0;
+    std::size_t proven_edge = 0;
+    double proven_t = 0;
+    std::int32_t proven_body = -1, proven_pair = -1;  // level-local, as EdgeCertificate
+    std::uint64_t certified_edges = 0;   // edges certified while planning, all levels
+    std::uint64_t certify_states = 0;    // clearance queries they took
 
     [[nodiscard]] std::size_t waypoints() const { return stride ? path.size() / stride : 0; }
 };
@@ -90,11 +109,33 @@ struct PlanResult {
 // with the full robot; otherwise the error says what is wrong.
 [[nodiscard]] Expected<void, std::string> check_sequence(const Model& model, const Sequence& sequence);
 
+// A stand-in for planners given no clearance query: they validate edges at the resolution.
+struct NoClearance {
+    void prepare(std::size_t, const double*, std::span<const double>, std::span<const double>) {}
+    void bound(std::size_t, const double*, std::span<const double>, std::span<double>, std::span<const double>,
+               std::span<double>) {}
+};
+
 // Plans from model.problem.start to model.problem.goal through `sequence` (check_sequence must
 // accept it). `stop`, when given, ends the run as Interrupted within one iteration of being set.
+// With a clearance query, Settings::motion chooses how edges are validated: Certified proves
+// every edge of every tree (and so of the returned path and its shortcuts) free with
+// Settings::clearance (engine/planner/certify.hpp) after its states at the resolution have passed
+// `checker`; Resolution checks states only, as OMPL does. Without one, edges are checked at the
+// resolution whatever Settings::motion says (the tests' custom checkers, OMPL side-by-sides).
+template <CollisionChecker Checker, CollisionChecker FineChecker, ClearanceBounds Clearance>
+[[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
+                                   Checker& checker, FineChecker& fine, Clearance& clearance,
+                                   const std::atomic<bool>* stop = nullptr);
+
 template <CollisionChecker Checker, CollisionChecker FineChecker>
 [[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
-                                   Checker& checker, FineChecker& fine, const std::atomic<bool>* stop = nullptr);
+                                   Checker& checker, FineChecker& fine, const std::atomic<bool>* stop = nullptr) {
+    Settings s = settings;
+    s.motion = Motion::Resolution;
+    NoClearance none;
+    return plan_qrrt(model, sequence, s, checker, fine, none, stop);
+}
 
 template <CollisionChecker Checker>
 [[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
@@ -128,7 +169,7 @@ struct LevelSetup {
 
 inline constexpr double kGoalTolerance = 1e-9;
 
-template <class Checker>
+template <class Checker, class Clearance>
 struct LevelState {
     LevelState(LevelSetup s, std::size_t reserve)
         : setup(std::move(s)),
@@ -144,21 +185,41 @@ struct LevelState {
     Tree tree;
     NearestIndex index;
     MotionValidator<Checker> motion;
+    std::unique_ptr<EdgeCertifier<Clearance>> cert;  // Motion::Certified
     std::int64_t goal_node = -1;
 
     [[nodiscard]] bool connected() const { return goal_node >= 0; }
 };
 
-template <class Checker, class FineChecker>
+// The certified planner's edge test: the states at the planning resolution first (a blocked edge
+// is refused after a few cheap checks), then the proof.
+template <class Checker, class Clearance>
+struct CertifiedMotion {
+    MotionValidator<Checker>& states;
+    EdgeCertifier<Clearance>& cert;
+    Clearance& clearance;
+    [[nodiscard]] bool valid(Checker& checker, const double* a, const double* b) {
+        return states.valid(checker, a, b) && cert.certify(clearance, a, b);
+    }
+};
+
+template <class Checker, class FineChecker, class Clearance>
 class Qrrt {
 public:
+    using Level_ = LevelState<Checker, Clearance>;
+
     Qrrt(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
-         FineChecker& fine, const std::atomic<bool>* stop)
-        : model_(model), settings_(settings), checker_(checker), fine_(fine), stop_(stop), rng_(settings.seed) {
+         FineChecker& fine, Clearance& clearance, const std::atomic<bool>* stop)
+        : model_(model), settings_(settings), checker_(checker), fine_(fine), clearance_(clearance), stop_(stop),
+          rng_(settings.seed), certified_(settings.motion == Motion::Certified) {
         // Room for a few thousand nodes per level up front; beyond that the vectors grow amortised.
         const std::size_t reserve = settings.iteration_limit > 0 ? std::min<std::uint64_t>(settings.iteration_limit + 1, 4096) : 4096;
         for (auto& s : setup_levels(model, sequence, settings))
-            levels_.push_back(std::make_unique<LevelState<Checker>>(std::move(s), reserve));
+            levels_.push_back(std::make_unique<Level_>(std::move(s), reserve));
+        if (certified_)
+            for (auto& L : levels_)
+                L->cert = std::make_unique<EdgeCertifier<Clearance>>(model, L->setup.metric, L->setup.level,
+                                                                     certify_limits(model, settings.clearance));
         nodes_.assign(levels_.size(), 0);
         sample_.resize(model.full_level().stride);
         new_.resize(model.full_level().stride);
@@ -212,6 +273,7 @@ public:
                 }
             }
             r.path_length = path_length(m, r.path);
+            if (certified_) report_certificate(r);
         }
         report_levels(r);
         r.collision_checks = checks_so_far() - checks0;
@@ -221,7 +283,7 @@ public:
 
 private:
     void activate(std::size_t k) {
-        LevelState<Checker>& L = *levels_[k];
+        Level_& L = *levels_[k];
         const auto root = L.tree.add(L.setup.start.data(), kNoParent);
         L.index.insert(root);
         nodes_[k] = 1;
@@ -230,7 +292,7 @@ private:
 
     // GrowQRRT (Algorithm 5) on level j.
     void grow(std::size_t j) {
-        LevelState<Checker>& L = *levels_[j];
+        Level_& L = *levels_[j];
         const Metric& m = L.setup.metric;
         const std::size_t stride = m.stride();
         double* x = sample_.data();
@@ -240,7 +302,7 @@ private:
         } else if (j == 0) {
             sample_uniform(m, rng_, x);
         } else {
-            const LevelState<Checker>& B = *levels_[j - 1];
+            const Level_& B = *levels_[j - 1];
             const double* base = sample_fiber_base(B.tree, B.setup.metric, settings_.fiber_base, rng_, base_.data());
             sample_fiber(model_.levels[B.setup.level], model_.levels[L.setup.level], m, base, rng_, x);
         }
@@ -255,6 +317,7 @@ private:
         else
             std::copy(x, x + stride, y);
         if (settings_.extend == Extend::Partial ? !extend_partial(L, qn, y) : !L.motion.valid(checker_, qn, y)) return;
+        if (L.cert && !L.cert->certify(clearance_, qn, y)) return;
         const std::uint32_t id = L.tree.add(y, static_cast<std::uint32_t>(near));
         L.index.insert(id);
         ++nodes_[j];
@@ -264,7 +327,7 @@ private:
     // Extend::Partial: when the step qn -> y is blocked, y becomes its last free state before
     // the first colliding one; that shorter edge is then validated as every edge is, since its
     // own states (at its own subdivision) are not the ones just checked. False: nothing to keep.
-    bool extend_partial(LevelState<Checker>& L, const double* qn, double* y) {
+    bool extend_partial(Level_& L, const double* qn, double* y) {
         const Metric& m = L.setup.metric;
         std::uint32_t n = 0;
         const std::uint32_t free = L.motion.free_prefix(checker_, qn, y, n);
@@ -285,9 +348,10 @@ private:
     }
 
     bool fine_recheck(PlanResult& r) {
-        LevelState<Checker>& L = *levels_.back();
+        Level_& L = *levels_.back();
         const auto goal = static_cast<std::uint32_t>(L.goal_node);
         extract_path(L.tree, goal, raw_path_);
+        if (certified_) return true;  // every edge of the tree was certified when it was added
         if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(L.setup.metric, L.setup.level, L.setup.fine());
         // Walk the path's nodes root first; the edge into node n is parent(n) -> n.
         path_nodes_.clear();
@@ -311,8 +375,14 @@ private:
     // metric's states, shortcutting runs again from the tree path, every edge under the returned
     // path's rule, and that path is checked once more; failing that, the tree path is returned.
     void simplify(PlanResult& r) {
-        LevelState<Checker>& L = *levels_.back();
+        Level_& L = *levels_.back();
         const Metric& m = L.setup.metric;
+        if (certified_) {  // every shortcut edge is certified, so the result needs no re-check
+            CertifiedMotion<Checker, Clearance> motion{L.motion, *L.cert, clearance_};
+            Rng rng = Rng::derived(settings_.seed, 1);
+            r.shortcuts = shortcut(m, motion, checker_, r.path, rng, ShortcutSettings{}, stop_).accepted;
+            return;
+        }
         MotionValidator<Checker> quick(m, L.setup.level, L.setup.fine_step);
         Rng rng = Rng::derived(settings_.seed, 1);
         ShortcutStats st = shortcut(m, quick, checker_, r.path, rng, ShortcutSettings{}, stop_);
@@ -331,7 +401,7 @@ private:
     }
 
     bool fine_path_valid(const std::vector<double>& path) {
-        LevelState<Checker>& L = *levels_.back();
+        Level_& L = *levels_.back();
         if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(L.setup.metric, L.setup.level, L.setup.fine());
         const std::size_t stride = L.setup.metric.stride();
         for (std::size_t k = stride; k < path.size(); k += stride)
@@ -348,6 +418,23 @@ private:
         return static_cast<const void*>(&checker_) == static_cast<const void*>(&fine_);
     }
 
+    // The returned path's certificate, measured tightly (certify.hpp) with a quarter of the
+    // planning floor: every edge was certified to keep D + floor / 2, so this proof cannot stop.
+    void report_certificate(PlanResult& r) {
+        const Level_& L = *levels_.back();
+        CertifyLimits lim = certify_limits(model_, settings_.clearance, 0.1);
+        lim.floor /= 4;
+        lim.tight = true;
+        EdgeCertifier<Clearance> cert(model_, L.setup.metric, L.setup.level, lim);
+        const PathCertificate pc = certify_path(cert, clearance_, L.setup.metric.stride(), r.path);
+        assert(pc.certified);
+        r.proven_clearance = pc.at.proven;
+        r.proven_edge = pc.edge;
+        r.proven_t = pc.at.proven_t;
+        r.proven_body = pc.at.body;
+        r.proven_pair = pc.at.pair;
+    }
+
     void report_levels(PlanResult& r) const {
         std::size_t bytes = 0, nodes = 0;
         for (const auto& L : levels_) {
@@ -357,15 +444,24 @@ private:
             nodes += L->tree.size();
         }
         r.bytes_per_node = nodes ? static_cast<double>(bytes) / static_cast<double>(nodes) : 0.0;
+        r.motion = settings_.motion;
+        r.required_clearance = certified_ ? settings_.clearance : 0.0;
+        for (const auto& L : levels_)
+            if (L->cert) {
+                r.certified_edges += L->cert->edges();
+                r.certify_states += L->cert->states();
+            }
     }
 
     const Model& model_;
     Settings settings_;
     Checker& checker_;
     FineChecker& fine_;
+    Clearance& clearance_;
     const std::atomic<bool>* stop_;
     Rng rng_;
-    std::vector<std::unique_ptr<LevelState<Checker>>> levels_;
+    bool certified_;
+    std::vector<std::unique_ptr<Level_>> levels_;
     std::vector<std::uint64_t> nodes_;
     std::vector<double> sample_, new_, base_, prefix_, raw_path_;
     std::vector<std::uint32_t> path_nodes_;
@@ -375,10 +471,10 @@ private:
 
 }  // namespace detail
 
-template <CollisionChecker Checker, CollisionChecker FineChecker>
+template <CollisionChecker Checker, CollisionChecker FineChecker, ClearanceBounds Clearance>
 PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
-                     FineChecker& fine, const std::atomic<bool>* stop) {
-    detail::Qrrt<Checker, FineChecker> q(model, sequence, settings, checker, fine, stop);
+                     FineChecker& fine, Clearance& clearance, const std::atomic<bool>* stop) {
+    detail::Qrrt<Checker, FineChecker, Clearance> q(model, sequence, settings, checker, fine, clearance, stop);
     return q.run();
 }
 

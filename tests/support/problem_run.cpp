@@ -13,6 +13,8 @@
 #include "dsl/syntax.hpp"
 #include "dsl/token.hpp"
 #include "engine/collision/certified_checker.hpp"
+#include "engine/collision/clearance.hpp"
+#include "engine/planner/certify.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/planner/motion.hpp"
@@ -115,7 +117,8 @@ RunOutcome run_problem(const GenProblem& p, const std::string& text, const RunOp
         NativeChecker n(model);
         FclChecker f(model);
         CertifiedChecker fine(model, f);
-        return plan_qrrt(model, seq, settings, n, fine);
+        NativeClearance c(model);
+        return plan_qrrt(model, seq, settings, n, fine, c);  // the file's motion: certified
     };
     const PlanResult r = plan();
     o.solved = r.solved;
@@ -123,6 +126,23 @@ RunOutcome run_problem(const GenProblem& p, const std::string& text, const RunOp
     o.waypoints = r.waypoints();
     if (options.require_solved && !r.solved)
         return fail(o, "empty world solved", "not solved in " + std::to_string(r.iterations) + " iterations (stop: " + to_string(r.stop) + ")");
+    if (r.solved && settings.motion == Motion::Certified) {
+        // Every returned path carries a certificate; a second, independent proof (tight, a
+        // quarter of the floor) must accept it too.
+        NativeClearance c(model);
+        const Metric m = metric_for(model.full_level());
+        CertifyLimits lim = certify_limits(model, settings.clearance, 0.1);
+        lim.floor /= 4;
+        lim.tight = true;
+        EdgeCertifier<NativeClearance> cert(model, m, full, lim);
+        const PathCertificate pc = certify_path(cert, c, m.stride(), r.path);
+        if (!pc.certified)
+            return fail(o, "certificate", "edge " + std::to_string(pc.edge) + " of the returned path is not certified at t " +
+                                              number(pc.at.t));
+        if (!(pc.at.proven >= settings.clearance))
+            return fail(o, "certificate", "the path proves clearance " + number(pc.at.proven) + ", below the required " +
+                                              number(settings.clearance));
+    }
     if (r.solved) {
         const std::string bad = check.check_path(r.path, start, goal);
         o.dense_states = check.states_checked();

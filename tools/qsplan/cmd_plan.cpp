@@ -1,6 +1,7 @@
 // qsplan FILE.qs [--out PATH.json] [--seed N] [--time S] [--iterations N] [--sequence NAME]
 //                [--checker native|fcl] [--fiber-base vertex|edge]
-//                [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...
+//                [--extend whole|partial] [--motion certified|resolution] [--clearance D]
+//                [--no-simplify] [--set NAME=VALUE]...
 // Compiles the file, checks start and goal, plans with QRRT, prints a summary and writes the
 // result as JSON (whole or not at all). Exit 0 solved, 1 not solved within the limits, 2 bad
 // input, 130 interrupted (SIGINT/SIGTERM; no output file then).
@@ -16,6 +17,7 @@
 
 #include "dsl/frontend.hpp"
 #include "tools/common/atomic_file.hpp"
+#include "engine/collision/clearance.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/certified_checker.hpp"
 #include "engine/collision/fcl_checker.hpp"
@@ -34,7 +36,8 @@ int usage_error(const std::string& message) {
     std::fprintf(stderr, "qsplan: %s\n", message.c_str());
     std::fputs("usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N]\n"
                "                      [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]\n"
-               "                      [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...\n",
+               "                      [--extend whole|partial] [--motion certified|resolution] [--clearance D]\n"
+               "                      [--no-simplify] [--set NAME=VALUE]...\n",
                stderr);
     return 2;
 }
@@ -53,6 +56,8 @@ struct PlanArgs {
     std::optional<double> time;
     std::optional<FiberBase> fiber_base;
     std::optional<Extend> extend;
+    std::optional<Motion> motion;
+    std::optional<double> clearance;
     bool no_simplify = false;
     std::vector<Override> overrides;
 };
@@ -65,7 +70,8 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
             return args[++i];
         };
         if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
-            arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--set") {
+            arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--motion" ||
+            arg == "--clearance" || arg == "--set") {
             const auto v = value();
             if (!v) return fail(std::string(arg) + " needs a value");
             if (arg == "--out") {
@@ -91,6 +97,13 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
             } else if (arg == "--extend") {
                 a.extend = parse_extend(*v);
                 if (!a.extend) return fail("--extend is whole or partial, not '" + std::string(*v) + "'");
+            } else if (arg == "--motion") {
+                a.motion = parse_motion(*v);
+                if (!a.motion) return fail("--motion is certified or resolution, not '" + std::string(*v) + "'");
+            } else if (arg == "--clearance") {
+                a.clearance = parse_number<double>(*v);
+                if (!a.clearance || !std::isfinite(*a.clearance) || *a.clearance < 0)
+                    return fail("--clearance takes a distance of 0 or more (model units), not '" + std::string(*v) + "'");
             } else {
                 auto o = parse_override(*v);
                 if (!o) return fail("--set " + std::string(*v) + ": " + o.error());
@@ -130,6 +143,20 @@ std::optional<std::string> endpoint_error(const Model& m, Checker& checker, cons
     return std::nullopt;
 }
 
+// The returned path's certificate (Motion::Certified), else null.
+nlohmann::json certificate_json(const Model& m, const PlanResult& r) {
+    if (r.motion != Motion::Certified || !r.solved) return nullptr;
+    const Level& full = m.full_level();
+    std::string where;
+    if (r.proven_body >= 0) where = m.bodies.name[full.body_begin + static_cast<std::size_t>(r.proven_body)] + " and obstacles";
+    else if (r.proven_pair >= 0) {
+        const std::size_t p = full.pair_begin + static_cast<std::size_t>(r.proven_pair);
+        where = m.bodies.name[m.self_pairs.a[p]] + " and " + m.bodies.name[m.self_pairs.b[p]];
+    }
+    return {{"proven_clearance", r.proven_clearance}, {"edge", r.proven_edge}, {"t", r.proven_t}, {"between", where},
+            {"certified_edges", r.certified_edges}, {"clearance_queries", r.certify_states}};
+}
+
 std::string result_json(const Model& m, const Sequence& seq, const Settings& st, const PlanArgs& a, const PlanResult& r) {
     using nlohmann::json;
     json levels = json::array();
@@ -153,6 +180,9 @@ std::string result_json(const Model& m, const Sequence& seq, const Settings& st,
         {"fiber_base", to_string(st.fiber_base)},
         {"extend", to_string(st.extend)},
         {"resolution", st.resolution},
+        {"motion", to_string(r.motion)},
+        {"clearance", st.clearance},
+        {"certificate", certificate_json(m, r)},
         {"overrides", overrides},
         {"levels", levels},
         {"collision_checks", r.collision_checks},
@@ -196,6 +226,9 @@ void print_summary(const Model& m, const Sequence& seq, const Settings& st, cons
         std::printf("  path length %.4f", r.path_length_raw);
         if (st.simplify) std::printf(" -> %.4f after %u shortcuts (%.4f s)", r.path_length, r.shortcuts, r.simplify_time_s);
         std::printf(", %zu waypoints\n", r.waypoints());
+        if (r.motion == Motion::Certified)
+            std::printf("  certified: every edge keeps at least %.6g (proven %.6g at edge %zu, t %.3f)\n",
+                        r.required_clearance, r.proven_clearance, r.proven_edge, r.proven_t);
         if (r.shortcut_rejected)
             std::printf("  note: the fine check refused the first shortcut path; %s\n",
                         r.shortcuts ? "shortcut again under its rule" : "the tree path is kept");
@@ -228,6 +261,13 @@ int plan(Args args) {
     if (a.no_simplify) st.simplify = false;
     if (a.fiber_base) st.fiber_base = *a.fiber_base;
     if (a.extend) st.extend = *a.extend;
+    if (a.motion) st.motion = *a.motion;
+    if (a.clearance) st.clearance = *a.clearance;
+    if (st.motion == Motion::Resolution && st.clearance > 0) {
+        std::fprintf(stderr, "qsplan: a clearance (%g) needs --motion certified: states checked a resolution apart prove "
+                             "no distance\n", st.clearance);
+        return 2;
+    }
 
     if (model.problem.sequences.empty()) {
         std::fprintf(stderr, "qsplan: %s has no sequence to plan with\n", a.file.c_str());
@@ -264,12 +304,24 @@ int plan(Args args) {
         }
     }
 
-    // Native planning re-checks its paths with FCL's verdicts, certified natively where it can
-    // (engine/collision/certified_checker.hpp); --checker fcl uses FCL for everything.
+    NativeClearance clearance(model);
+    if (st.motion == Motion::Certified) {
+        const double required = st.clearance + certify_limits(model, st.clearance).floor;
+        for (const auto& [what, q] : {std::pair<const char*, const std::vector<double>*>{"start", &model.problem.start},
+                                      {"goal", &model.problem.goal}})
+            if (auto err = endpoint_too_close(model, clearance, what, *q, required)) {
+                std::fputs(err->c_str(), stderr);
+                return 2;
+            }
+    }
+
+    // Certified planning proves every edge with the native clearance query; at resolution, native
+    // planning re-checks its paths with FCL's verdicts, certified natively where it can
+    // (engine/collision/certified_checker.hpp). --checker fcl checks states with FCL throughout.
     const PlanResult r = [&] {
-        if (a.checker == "fcl") return plan_qrrt(model, *seq, st, fcl, fcl, &g_stop);
+        if (a.checker == "fcl") return plan_qrrt(model, *seq, st, fcl, fcl, clearance, &g_stop);
         CertifiedChecker fine(model, fcl);
-        return plan_qrrt(model, *seq, st, native, fine, &g_stop);
+        return plan_qrrt(model, *seq, st, native, fine, clearance, &g_stop);
     }();
     if (r.stop == StopReason::Interrupted || g_stop.load()) {
         std::fprintf(stderr, "qsplan: interrupted after %.3f s, %llu iterations; no output written\n", r.time_s,

@@ -1,5 +1,10 @@
-// qsplan verify FILE.qs PATH.json [--set NAME=VALUE]...
-// Re-checks a path written by `qsplan FILE.qs --out PATH.json` with the FCL checker, at ten times
+// qsplan verify FILE.qs PATH.json [--clearance D] [--sampled [--resolution R]] [--set NAME=VALUE]...
+// Certifies a path written by `qsplan FILE.qs --out PATH.json`: every segment is proven to keep
+// the clearance (the problem's, the one PATH.json records, or --clearance) from every obstacle and
+// every non-adjacent body along its whole length (engine/planner/certify.hpp, tight mode with a
+// quarter of the planner's floor), and the proven minimum clearance is printed with where it lies
+// and between which bodies; exit 1 names the segment and t where the proof stops.
+// --sampled instead re-checks the path with the FCL checker, at ten times
 // the problem's resolution: every state interpolate(a, b, i / n) of every segment, with n also
 // large enough that no body point moves more than fine_move between states (engine/planner/motion.hpp):
 // the same states the planner's final check accepted. The `--set` values recorded in PATH.json are applied unless
@@ -10,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,8 +23,10 @@
 #include <nlohmann/json.hpp>
 
 #include "dsl/frontend.hpp"
+#include "engine/collision/clearance.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/certify.hpp"
 #include "engine/planner/motion.hpp"
 #include "engine/core/space.hpp"
 #include "tools/qsplan/commands.hpp"
@@ -29,7 +37,8 @@ namespace qs::cli {
 namespace {
 
 int usage_error(const std::string& message) {
-    std::fprintf(stderr, "qsplan verify: %s\nusage: qsplan verify FILE.qs PATH.json [--resolution R] [--set NAME=VALUE]...\n",
+    std::fprintf(stderr, "qsplan verify: %s\nusage: qsplan verify FILE.qs PATH.json [--clearance D] [--sampled [--resolution R]]\n"
+                 "                            [--set NAME=VALUE]...\n",
                  message.c_str());
     return 2;
 }
@@ -44,14 +53,31 @@ std::string config_text(const double* q, std::size_t n) {
     return s + ")";
 }
 
-// The overrides the plan recorded, if the file holds any; the error when they are malformed.
-Expected<std::vector<Override>, std::string> recorded_overrides(const std::string& file) {
+Expected<nlohmann::json, std::string> read_json(const std::string& file) {
     std::ifstream in(file, std::ios::binary);
     if (!in) return fail(file + ": cannot read the file");
     std::stringstream buffer;
     buffer << in.rdbuf();
-    const nlohmann::json doc = nlohmann::json::parse(buffer.str(), nullptr, false);
+    nlohmann::json doc = nlohmann::json::parse(buffer.str(), nullptr, false);
     if (doc.is_discarded()) return fail(file + ": not valid JSON");
+    return doc;
+}
+
+// The clearance the plan recorded (nothing when it records none); the error when malformed.
+Expected<std::optional<double>, std::string> recorded_clearance(const std::string& file) {
+    auto doc = read_json(file);
+    if (!doc) return fail(doc.error());
+    if (!doc->is_object() || !doc->contains("clearance")) return std::optional<double>{};
+    const auto& c = (*doc)["clearance"];
+    if (!c.is_number() || !(c.get<double>() >= 0)) return fail(file + ": \"clearance\" should be a number >= 0");
+    return std::optional<double>{c.get<double>()};
+}
+
+// The overrides the plan recorded, if the file holds any; the error when they are malformed.
+Expected<std::vector<Override>, std::string> recorded_overrides(const std::string& file) {
+    auto read = read_json(file);
+    if (!read) return fail(read.error());
+    const nlohmann::json& doc = *read;
     std::vector<Override> out;
     if (!doc.is_object() || !doc.contains("overrides")) return out;
     const auto& o = doc["overrides"];
@@ -90,6 +116,62 @@ Expected<void, std::string> bounds_error(const Metric& m, const double* q) {
     return {};
 }
 
+// The certificate of the whole path (start and goal included): exit 0 certified, 1 not.
+int certify(const Model& model, const std::vector<double>& path, double clearance) {
+    const std::size_t level = model.levels.size() - 1;
+    const Level& full = model.full_level();
+    const Metric m = metric_for(full);
+    const std::size_t stride = m.stride(), waypoints = path.size() / stride;
+    if (distance(m, path.data(), model.problem.start.data()) > 1e-9) {
+        std::printf("path invalid: it starts at %s, not at the problem's start %s\n", config_text(path.data(), stride).c_str(),
+                    config_text(model.problem.start.data(), stride).c_str());
+        return 1;
+    }
+    const double* last = path.data() + (waypoints - 1) * stride;
+    if (distance(m, last, model.problem.goal.data()) > 1e-9) {
+        std::printf("path invalid: it ends at %s, not at the problem's goal %s\n", config_text(last, stride).c_str(),
+                    config_text(model.problem.goal.data(), stride).c_str());
+        return 1;
+    }
+    NativeClearance query(model);
+    CertifyLimits lim = certify_limits(model, clearance, 0.1);
+    lim.floor /= 4;
+    lim.tight = true;
+    EdgeCertifier<NativeClearance> cert(model, m, level, lim);
+    if (waypoints == 1) {  // a path of one state: its clearance is the certificate
+        const NearestPair p = query.nearest(level, path.data());
+        if (p.distance < clearance + lim.floor) {
+            std::printf("path not certified: its only state keeps %.6g (%s), below the clearance %.6g\n", p.distance,
+                        query.describe(p).c_str(), clearance);
+            return 1;
+        }
+        std::printf("path certified: one state, clearance %.6g (%s)\n", p.distance, query.describe(p).c_str());
+        return 0;
+    }
+    const PathCertificate pc = certify_path(cert, query, stride, path);
+    // Name the bodies at the state where the proof is tightest (or stopped).
+    std::vector<double> q(stride);
+    interpolate(m, path.data() + pc.edge * stride, path.data() + (pc.edge + 1) * stride, pc.at.proven_t, q.data());
+    const NearestPair near = query.nearest(level, q.data());
+    std::string between = query.describe(near);
+    if (pc.at.pair >= 0) {
+        const std::size_t p = full.pair_begin + static_cast<std::size_t>(pc.at.pair);
+        between = model.bodies.name[model.self_pairs.a[p]] + " and " + model.bodies.name[model.self_pairs.b[p]];
+    }
+    if (!pc.certified) {
+        std::printf("path not certified: segment %zu (waypoint %zu -> %zu) at t = %.6f: %s %s %.6g apart, below the "
+                    "clearance %.6g plus the floor %.3g (colliding or too close to prove)\n",
+                    pc.edge, pc.edge, pc.edge + 1, pc.at.t, between.c_str(), "are at most", near.distance, clearance,
+                    lim.floor);
+        return 1;
+    }
+    std::printf("path certified: %zu segments keep at least %.6g (required %.6g): tightest at segment %zu, t = %.3f, "
+                "%s; %llu clearance queries (exact native distances)\n",
+                waypoints - 1, pc.at.proven, clearance, pc.edge, pc.at.proven_t, between.c_str(),
+                static_cast<unsigned long long>(pc.steps));
+    return 0;
+}
+
 }  // namespace
 
 int verify(Args args) {
@@ -97,8 +179,20 @@ int verify(Args args) {
     std::vector<Override> overrides;
     bool cli_overrides = false;
     double resolution = 0;  // 0: the problem's fine resolution
+    bool sampled = false;
+    std::optional<double> clearance;
     for (std::size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--resolution") {
+        if (args[i] == "--sampled") {
+            sampled = true;
+        } else if (args[i] == "--clearance") {
+            if (i + 1 >= args.size()) return usage_error("--clearance needs a distance");
+            const std::string_view v = args[++i];
+            double d = 0;
+            const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), d);
+            if (ec != std::errc() || end != v.data() + v.size() || !(d >= 0) || !std::isfinite(d))
+                return usage_error("--clearance " + std::string(v) + ": expected a distance of 0 or more (model units)");
+            clearance = d;
+        } else if (args[i] == "--resolution") {
             if (i + 1 >= args.size()) return usage_error("--resolution needs a number");
             const std::string_view v = args[++i];
             const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), resolution);
@@ -117,6 +211,8 @@ int verify(Args args) {
         }
     }
     if (files.size() != 2) return usage_error("expected FILE.qs and PATH.json");
+    if (resolution > 0 && !sampled) return usage_error("--resolution belongs to --sampled (certification has no resolution)");
+    if (clearance && sampled) return usage_error("--clearance belongs to certification; --sampled checks states only");
     const std::string& qs_file = files[0];
     const std::string& path_file = files[1];
 
@@ -159,6 +255,18 @@ int verify(Args args) {
                          path_file.c_str(), w, model.robot_name.c_str(), ok.error().c_str());
             return 2;
         }
+    }
+
+    if (!sampled) {
+        if (!clearance) {
+            auto rec = recorded_clearance(path_file);
+            if (!rec) {
+                std::fprintf(stderr, "qsplan verify: %s\n", rec.error().c_str());
+                return 2;
+            }
+            clearance = rec->value_or(model.problem.settings.clearance);
+        }
+        return certify(model, path, *clearance);
     }
 
     FclChecker fcl(model);

@@ -7,12 +7,16 @@ prints per (file, sequence): solved counts, median time of each (an unsolved run
 the median of the paired ratios B / A, and the median re-check and shortcut times of each
 (`recheck_time_s`, `simplify_time_s` of the result file).
 
+A and B are commands: a binary, or a binary with options split as a shell would (for one binary
+in two modes: "build/tools/qsplan --motion resolution" against "build/tools/qsplan").
+
 usage: tts_ab.py A B [--seeds N] [--time T] ROBOT.qs:SEQ [ROBOT.qs:SEQ ...]
        tts_ab.py --self-test
 """
 import argparse
 import json
 import os
+import shlex
 import statistics
 import subprocess
 import sys
@@ -20,7 +24,7 @@ import tempfile
 
 
 def run(binary, file, seq, seed, limit, out):
-    cmd = [binary, file, "--sequence", seq, "--seed", str(seed), "--time", str(limit), "--out", out]
+    cmd = shlex.split(binary) + [file, "--sequence", seq, "--seed", str(seed), "--time", str(limit), "--out", out]
     status = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
     if status not in (0, 1):
         raise SystemExit(f"{' '.join(cmd)}: exit status {status}")
