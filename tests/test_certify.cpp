@@ -119,7 +119,7 @@ TEST_CASE("no colliding edge is certified, and nearly every clearly free one is:
 
 TEST_CASE("no colliding edge is certified, and nearly every clearly free one is: generated problems") {
     Tally t;
-    const long problems = gen::scaled(80);
+    const long problems = gen::scaled(90);
     for (long k = 0; k < problems; ++k) {
         const gen::GenProblem p = gen::generate(static_cast<std::uint64_t>(1000 + k), gen::GenOptions{});
         auto compiled = compile_source("gen.qs", gen::to_qs(p));

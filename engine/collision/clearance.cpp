@@ -53,9 +53,12 @@ void NativeClearance::place(std::size_t level, const double* q) {
     ++states_;
 }
 
-double NativeClearance::lower(const np::Shape& a, const np::Shape& b) {
+double NativeClearance::lower(const np::Shape& a, const np::Shape& b, double above) {
     ++exact_;
-    const np::CoreDistance d = np::core_distance(a, b);
+    // Past `above` nothing needs to be exact: the caller keeps min(above, this).
+    const double r = (a.kind == ShapeKind::Box ? 0.0 : a.radius) + (b.kind == ShapeKind::Box ? 0.0 : b.radius);
+    const double reach = above + r + linear_;
+    const np::CoreDistance d = np::core_distance(a, b, std::isfinite(reach) ? reach * reach + squared_ : INFINITY);
     return std::max(0.0, std::sqrt(std::max(0.0, d.squared - squared_)) - d.radii - linear_);
 }
 
@@ -64,6 +67,18 @@ double NativeClearance::quick(std::size_t k, std::size_t o) const {
     const np::Shape& b = obstacles_[o];
     if (b.kind == ShapeKind::Box) return std::sqrt(np::point_box_sq(s.pose.pos, b.pose, b.half)) - body_radius_[k] - linear_;
     return norm(s.pose.pos - b.pose.pos) - body_radius_[k] - obstacle_radius_[o] - linear_;
+}
+
+bool NativeClearance::settled(std::size_t k, std::size_t o, double best) const {
+    // quick(k, o) >= best, without the square root: both sides are non-negative once the radii
+    // and the allowance are added to best.
+    const double r = best + body_radius_[k] + linear_ + (obstacles_[o].kind == ShapeKind::Box ? 0.0 : obstacle_radius_[o]);
+    if (!(r > 0)) return r <= 0;  // (NaN: not settled)
+    const np::Shape& s = bodies_[k];
+    const np::Shape& b = obstacles_[o];
+    const double d2 = b.kind == ShapeKind::Box ? np::point_box_sq(s.pose.pos, b.pose, b.half)
+                                               : dot(s.pose.pos - b.pose.pos, s.pose.pos - b.pose.pos);
+    return d2 >= r * r;
 }
 
 void NativeClearance::prepare(std::size_t level, const double* a, std::span<const double> reach,
@@ -115,8 +130,8 @@ void NativeClearance::bound(std::size_t level, const double* q, std::span<const 
         // which starts at the cap (a quick bound is a lower bound itself).
         double best = cap_body[k];
         const auto visit = [&](std::size_t o) {
-            if (quick(k, o) >= best) return;
-            best = std::min(best, lower(bodies_[k], obstacles_[o]));
+            if (settled(k, o, best)) return;
+            best = std::min(best, lower(bodies_[k], obstacles_[o], best));
         };
         if (prepared)
             for (std::uint32_t c = begin_[k]; c < begin_[k + 1]; ++c) visit(candidate_[c]);
@@ -132,7 +147,7 @@ void NativeClearance::bound(std::size_t level, const double* q, std::span<const 
         }
         const std::size_t i = sp.a[l.pair_begin + p] - l.body_begin, j = sp.b[l.pair_begin + p] - l.body_begin;
         const double ball = norm(bodies_[i].pose.pos - bodies_[j].pose.pos) - body_radius_[i] - body_radius_[j] - linear_;
-        pair_out[p] = ball >= cap_pair[p] ? cap_pair[p] : std::min(cap_pair[p], lower(bodies_[i], bodies_[j]));
+        pair_out[p] = ball >= cap_pair[p] ? cap_pair[p] : std::min(cap_pair[p], lower(bodies_[i], bodies_[j], cap_pair[p]));
     }
 }
 
@@ -152,19 +167,19 @@ NearestPair NativeClearance::nearest(std::size_t level, const double* q) {
         }
         if (first == obstacles_.size() || first_quick >= best.distance) continue;
         const auto visit = [&](std::size_t o) {
-            const double d = lower(bodies_[k], obstacles_[o]);
+            const double d = lower(bodies_[k], obstacles_[o], best.distance);
             if (d < best.distance) best = {d, i, false, static_cast<std::uint32_t>(o)};
         };
         visit(first);
         for (std::size_t o = 0; o < obstacles_.size() && best.distance > 0; ++o)
-            if (o != first && quick(k, o) < best.distance) visit(o);
+            if (o != first && !settled(k, o, best.distance)) visit(o);
     }
     const SelfPairs& sp = model_->self_pairs;
     for (std::uint32_t p = l.pair_begin; p < l.pair_end && best.distance > 0; ++p) {
         const std::size_t i = sp.a[p] - l.body_begin, j = sp.b[p] - l.body_begin;
         const double ball = norm(bodies_[i].pose.pos - bodies_[j].pose.pos) - body_radius_[i] - body_radius_[j] - linear_;
         if (ball >= best.distance) continue;
-        const double d = lower(bodies_[i], bodies_[j]);
+        const double d = lower(bodies_[i], bodies_[j], best.distance);
         if (d < best.distance) best = {d, sp.a[p], true, sp.b[p]};
     }
     return best;

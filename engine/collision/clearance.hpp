@@ -60,10 +60,12 @@ public:
 
 private:
     void place(std::size_t level, const double* q);
-    [[nodiscard]] double lower(const np::Shape& a, const np::Shape& b);
+    [[nodiscard]] double lower(const np::Shape& a, const np::Shape& b, double above);
     // A cheap lower bound on body k's distance to obstacle o: the body's centre to the box less
     // the body's radius for boxes (walls are too big for balls), the two balls otherwise.
     [[nodiscard]] double quick(std::size_t k, std::size_t o) const;
+    // Whether quick(k, o) >= best (the pair cannot come nearer than best), more cheaply.
+    [[nodiscard]] bool settled(std::size_t k, std::size_t o, double best) const;
 
     const Model* model_;
     std::vector<np::Shape> obstacles_;

@@ -17,12 +17,14 @@
 
 namespace qs::np {
 
-// The squared distance between the cores of s and o, and their radius sum.
+// The squared distance between the cores of s and o, and their radius sum. With `limit_sq`, any
+// squared distance at or above it may be reported as some value >= limit_sq (the box-box case
+// then skips the edges that cannot come nearer): exact below the limit.
 struct CoreDistance {
     double squared = 0;
     double radii = 0;
 };
-[[nodiscard]] CoreDistance core_distance(const Shape& s, const Shape& o);
+[[nodiscard]] CoreDistance core_distance(const Shape& s, const Shape& o, double limit_sq = INFINITY);
 
 // The distance between two shapes (0 when they overlap or touch).
 [[nodiscard]] double shape_distance(const Shape& s, const Shape& o);

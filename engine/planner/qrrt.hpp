@@ -15,11 +15,15 @@
 // keeps nothing (Settings::extend Whole, as the paper and OMPL) unless Extend::Partial is asked
 // for: then it keeps its free part up to the first colliding state.
 //
-// Path safety, Motion::Certified (the default): every edge added to any tree is certified
+// Path safety, Motion::Certified (the default): a returned path's every edge is certified
 // (engine/planner/certify.hpp: proven to keep Settings::clearance from every obstacle and every
-// non-adjacent body along its whole length) after its states at the resolution pass the planning
-// checker; shortcuts are certified the same way. A connected full-level path is therefore
-// returned as it is, and its tight certificate (the clearance it proves, and where) is reported.
+// non-adjacent body along its whole length). Without a clearance, tree edges are checked at the
+// resolution, as at Motion::Resolution, and when the full level connects each edge of its tree
+// path is certified in turn; an edge that fails kills its child's subtree and planning goes on
+// (lazily, as the fine re-check below does). With a clearance every tree edge is certified as it
+// is added, after its states pass, so that the trees themselves keep the clearance (a state check
+// knows nothing of it). Shortcuts are certified the same way, so the shortened path needs no
+// re-check; its tight certificate (the clearance it proves, and where) is reported.
 //
 // Path safety, Motion::Resolution: `qsplan verify --sampled` re-checks a path at resolution / 10 with FCL, at states between
 // which no body point moves more than fine_move (engine/planner/motion.hpp). When the full level
@@ -211,7 +215,8 @@ public:
     Qrrt(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
          FineChecker& fine, Clearance& clearance, const std::atomic<bool>* stop)
         : model_(model), settings_(settings), checker_(checker), fine_(fine), clearance_(clearance), stop_(stop),
-          rng_(settings.seed), certified_(settings.motion == Motion::Certified) {
+          rng_(settings.seed), certified_(settings.motion == Motion::Certified),
+          eager_(certified_ && settings.clearance > 0) {
         // Room for a few thousand nodes per level up front; beyond that the vectors grow amortised.
         const std::size_t reserve = settings.iteration_limit > 0 ? std::min<std::uint64_t>(settings.iteration_limit + 1, 4096) : 4096;
         for (auto& s : setup_levels(model, sequence, settings))
@@ -317,7 +322,7 @@ private:
         else
             std::copy(x, x + stride, y);
         if (settings_.extend == Extend::Partial ? !extend_partial(L, qn, y) : !L.motion.valid(checker_, qn, y)) return;
-        if (L.cert && !L.cert->certify(clearance_, qn, y)) return;
+        if (eager_ && !L.cert->certify(clearance_, qn, y)) return;
         const std::uint32_t id = L.tree.add(y, static_cast<std::uint32_t>(near));
         L.index.insert(id);
         ++nodes_[j];
@@ -351,7 +356,7 @@ private:
         Level_& L = *levels_.back();
         const auto goal = static_cast<std::uint32_t>(L.goal_node);
         extract_path(L.tree, goal, raw_path_);
-        if (certified_) return true;  // every edge of the tree was certified when it was added
+        if (eager_) return true;  // every edge of the tree was certified when it was added
         if (!fine_motion_) fine_motion_ = std::make_unique<MotionValidator<FineChecker>>(L.setup.metric, L.setup.level, L.setup.fine());
         // Walk the path's nodes root first; the edge into node n is parent(n) -> n.
         path_nodes_.clear();
@@ -359,7 +364,10 @@ private:
         std::reverse(path_nodes_.begin(), path_nodes_.end());
         for (std::size_t e = 1; e < path_nodes_.size(); ++e) {
             const std::uint32_t child = path_nodes_[e];
-            if (fine_motion_->valid(fine_, L.tree.config(path_nodes_[e - 1]), L.tree.config(child))) continue;
+            const double* parent = L.tree.config(path_nodes_[e - 1]);
+            if (certified_ ? L.cert->certify(clearance_, parent, L.tree.config(child))
+                           : fine_motion_->valid(fine_, parent, L.tree.config(child)))
+                continue;
             ++r.rejected_paths;
             r.killed_nodes += L.tree.kill_subtree(child, [&](std::uint32_t n) { L.index.erase(n); });
             nodes_[levels_.size() - 1] = L.tree.live();
@@ -461,6 +469,7 @@ private:
     const std::atomic<bool>* stop_;
     Rng rng_;
     bool certified_;
+    bool eager_;  // every tree edge certified as it is added (a clearance), else the path's lazily
     std::vector<std::unique_ptr<Level_>> levels_;
     std::vector<std::uint64_t> nodes_;
     std::vector<double> sample_, new_, base_, prefix_, raw_path_;

@@ -17,7 +17,9 @@
 
 #include "engine/collision/collision.hpp"
 #include "engine/collision/certified_checker.hpp"
+#include "engine/collision/clearance.hpp"
 #include "engine/collision/fcl_checker.hpp"
+#include "engine/planner/certify.hpp"
 #include "engine/planner/motion.hpp"
 #include "engine/planner/qrrt.hpp"
 #include "tools/common/path_json.hpp"
@@ -31,6 +33,7 @@ struct Executor::Worker {
     std::unique_ptr<NativeChecker> native;
     std::unique_ptr<FclChecker> fcl;
     std::unique_ptr<CertifiedChecker> fine;  // over *fcl
+    std::unique_ptr<NativeClearance> clearance;
 };
 
 // Succeeds when the path in the result file `file` joins start and goal collision-free at the fine
@@ -56,6 +59,20 @@ Expected<void, std::string> verify_path(const Model& model, const std::string& f
     const auto c = fcl.find_contact(model.levels.size() - 1, f->config.data());
     return fail("segment " + std::to_string(f->segment) + " collides at state " + std::to_string(f->state) + " of " +
            std::to_string(f->states) + (c ? ": " + describe(model, *c) : std::string()));
+}
+
+// Whether the path in the result file passes the certificate `qsplan verify` gives (every edge
+// proven to keep the problem's clearance, engine/planner/certify.hpp). The file was read above.
+bool certified_path(const Model& model, const std::string& file) {
+    const auto path = cli::load_path_json(file, model);
+    if (!path) return false;
+    const Metric m = metric_for(model.full_level());
+    NativeClearance clearance(model);
+    CertifyLimits lim = certify_limits(model, model.problem.settings.clearance, 0.1);
+    lim.floor /= 4;
+    lim.tight = true;
+    EdgeCertifier<NativeClearance> cert(model, m, model.levels.size() - 1, lim);
+    return certify_path(cert, clearance, m.stride(), *path).certified;
 }
 
 std::string ompl_levels(const BenchSequence& seq, const std::string& planner) {
@@ -105,13 +122,14 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
         w.fcl = std::make_unique<FclChecker>(p.model);
         // (Not with --checker fcl, which re-checks with FCL itself.)
         w.fine = options_.fcl_planning ? nullptr : std::make_unique<CertifiedChecker>(p.model, *w.fcl);
+        w.clearance = std::make_unique<NativeClearance>(p.model);
         w.point = static_cast<int>(spec.assignment);
     }
     Settings settings = p.settings;
     settings.seed = spec.seed;
     const Sequence seq = p.sequences[spec.sequence].as_sequence();
-    const PlanResult res = options_.fcl_planning ? plan_qrrt(p.model, seq, settings, *w.fcl, *w.fcl, &stop_)
-                                                 : plan_qrrt(p.model, seq, settings, *w.native, *w.fine, &stop_);
+    const PlanResult res = options_.fcl_planning ? plan_qrrt(p.model, seq, settings, *w.fcl, *w.fcl, *w.clearance, &stop_)
+                                                 : plan_qrrt(p.model, seq, settings, *w.native, *w.fine, *w.clearance, &stop_);
     if (res.stop == StopReason::Interrupted) return std::nullopt;
     RunRecord r = start_record(p, spec, options_.ompl_planner);
     r.solved = res.solved;
@@ -194,8 +212,10 @@ std::optional<RunRecord> Executor::run_ompl(const RunSpec& spec) {
     // OMPL checks edges at the problem's resolution only; qsplan's own paths pass a re-check at ten
     // times finer (the planner's final validation), so an OMPL path must too before it counts.
     std::string fault;
+    int certified = -1;
     if (!killed && j.is_object() && !j.contains("error") && j.value("solved", false)) {
         if (auto ok = verify_path(p.model, out); !ok) fault = ok.error();
+        else certified = certified_path(p.model, out) ? 1 : 0;
     }
     std::remove(out.c_str());
     if (killed || j.is_discarded() || !j.is_object() || j.contains("error")) {
@@ -209,6 +229,7 @@ std::optional<RunRecord> Executor::run_ompl(const RunSpec& spec) {
     r.solved = j.value("solved", false) && fault.empty();
     r.stop = r.solved ? "solved" : fault.empty() ? "time" : "invalid_path";
     r.path_fault = fault;
+    r.certified = certified;
     r.time_s = j.value("time_s", 0.0);
     r.simplify_time_s = j.value("simplify_s", 0.0);
     r.collision_checks = j.value("validity_checks", std::uint64_t{0});

@@ -43,6 +43,7 @@ json to_json(const RunRecord& r) {
               {"waypoints", r.waypoints}};
     if (!r.error.empty()) j["error"] = r.error;
     if (!r.path_fault.empty()) j["path_fault"] = r.path_fault;
+    if (r.certified >= 0) j["certified"] = r.certified == 1;
     return j;
 }
 
@@ -79,6 +80,7 @@ Expected<RunRecord, std::string> record_from_json(const json& j) {
         r.waypoints = j.value("waypoints", std::uint64_t{0});
         r.error = j.value("error", std::string());
         r.path_fault = j.value("path_fault", std::string());
+        if (j.contains("certified")) r.certified = j.at("certified").get<bool>() ? 1 : 0;
     } catch (const json::exception& e) {
         return fail(std::string("a run lacks a field or has a wrong type: ") + e.what());
     }

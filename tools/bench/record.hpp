@@ -52,7 +52,10 @@ struct RunRecord {
     double path_length = 0;         // final path (0 when unsolved)
     std::uint64_t waypoints = 0;
     std::string error;              // non-empty: the run could not be carried out
-    std::string path_fault;         // an OMPL path that `qsplan verify` rejects: where it fails
+    std::string path_fault;         // an OMPL path that `qsplan verify --sampled` rejects: where it fails
+    // An OMPL path that passes that check: whether it also passes the certificate (`qsplan
+    // verify`: proven free along every edge), 1 or 0; -1 when not asked (qsplan runs, unsolved).
+    int certified = -1;
 
     [[nodiscard]] std::string key() const;
 };

@@ -88,6 +88,7 @@ void compare_ompl(GroupSummary& g) {
             v.qsplan_success = q.success_rate;
             v.ompl_success = o.success_rate;
             v.median_ratio = q.time.median > 0 ? o.time.median / q.time.median : 0.0;
+            v.ompl_uncertified = o.solved ? static_cast<double>(o.uncertified) / static_cast<double>(o.solved) : 0.0;
             g.vs_ompl.push_back(v);
         }
     }
@@ -157,6 +158,7 @@ Summary summarize(std::vector<RunRecord> runs, std::uint64_t runs_expected, std:
             continue;
         }
         if (r.solved) ++a.s.solved;
+        if (r.solved && r.certified == 0) ++a.s.uncertified;
         a.time.push_back(counted_time(r));
         a.iterations.push_back(static_cast<double>(r.iterations));
         if (r.solved) a.length.push_back(r.path_length);
@@ -209,7 +211,8 @@ json to_json(const Summary& s) {
                              {"ompl_median", c.ompl_median},
                              {"qsplan_success", c.qsplan_success},
                              {"ompl_success", c.ompl_success},
-                             {"median_ratio", c.median_ratio}});
+                             {"median_ratio", c.median_ratio},
+                             {"ompl_uncertified", c.ompl_uncertified}});
             gj["vs_ompl"] = v;
         }
         groups.push_back(std::move(gj));
@@ -250,11 +253,13 @@ std::string to_markdown(const Summary& s) {
                                       : ", no trivial sequence in the set.\n";
         }
         if (!g.vs_ompl.empty()) {
-            md += "\n| sequence | OMPL planner | qsplan median | OMPL median | OMPL / qsplan | qsplan success | OMPL success |\n";
-            md += "|---|---|---:|---:|---:|---:|---:|\n";
+            md += "\n| sequence | OMPL planner | qsplan median | OMPL median | OMPL / qsplan | qsplan success | OMPL success | "
+                  "OMPL paths not certified |\n";
+            md += "|---|---|---:|---:|---:|---:|---:|---:|\n";
             for (const VsOmpl& v : g.vs_ompl)
                 md += "| " + v.sequence + " | " + v.ompl_planner + " | " + fmt(v.qsplan_median) + " | " + fmt(v.ompl_median) +
-                      " | " + fmt(v.median_ratio) + " | " + pct(v.qsplan_success) + " | " + pct(v.ompl_success) + " |\n";
+                      " | " + fmt(v.median_ratio) + " | " + pct(v.qsplan_success) + " | " + pct(v.ompl_success) + " | " +
+                      pct(v.ompl_uncertified) + " |\n";
         }
     }
     return md;

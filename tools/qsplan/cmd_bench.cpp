@@ -56,6 +56,7 @@ constexpr const char* kUsage =
     "  --checker native|fcl  the planning checker (default native; FCL always re-checks paths)\n"
     "  --fiber-base vertex|edge   where QRRT takes a fiber's base on the level below (default: the file's)\n"
     "  --extend whole|partial     what Connect keeps of a blocked step (default: the file's; OMPL: whole)\n"
+    "  --motion certified|resolution   how edges are validated (default: the file's; --vs-ompl: resolution)\n"
     "  --no-simplify         do not shortcut paths\n"
     "  --jobs N              parallel runs (default: all cores)\n"
     "  --shard I/N           run only the runs whose index % N == I-1 (1-based I)\n"
@@ -79,6 +80,7 @@ struct Options {
     bool fcl = false;
     std::optional<FiberBase> fiber_base;
     std::optional<Extend> extend;
+    std::optional<Motion> motion;
     bool no_simplify = false;
     unsigned jobs = 0;
     Shard shard;
@@ -168,6 +170,9 @@ Expected<Options, std::string> parse(Args args) {
         } else if (a == "--extend") {
             o.extend = parse_extend(t);
             if (!o.extend) return bad("whole or partial");
+        } else if (a == "--motion") {
+            o.motion = parse_motion(t);
+            if (!o.motion) return bad("certified or resolution");
         } else if (a == "--jobs") {
             unsigned n = 0;
             if (!parse_whole(t, n) || n < 1) return bad("a whole number >= 1");
@@ -238,6 +243,7 @@ json identity(const Options& o, std::uint64_t runs_total, std::uint64_t base_see
     // Only when given, so that benches logged before the option existed still resume.
     if (o.fiber_base) id["fiber_base"] = to_string(*o.fiber_base);
     if (o.extend) id["extend"] = to_string(*o.extend);
+    if (o.motion) id["motion"] = to_string(*o.motion);
     return id;
 }
 
@@ -425,6 +431,18 @@ int bench(Args args) {
         if (o.no_simplify) p.settings.simplify = false;
         if (o.fiber_base) p.settings.fiber_base = *o.fiber_base;
         if (o.extend) p.settings.extend = *o.extend;
+        if (o.motion) p.settings.motion = *o.motion;
+        if (o.vs_ompl && p.settings.motion == Motion::Certified) {
+            if (o.motion) {
+                std::fprintf(stderr, "qsplan bench: --vs-ompl compares like with like, and OMPL checks states at its "
+                                     "resolution: drop --motion certified\n");
+                return 2;
+            }
+            // OMPL checks states a resolution apart: so does qsplan here. Its paths are still
+            // certified afterwards, and the share that fail is reported.
+            p.settings.motion = Motion::Resolution;
+            p.settings.clearance = 0;
+        }
         if (o.vs_ompl && p.settings.extend != Extend::Whole) {
             // OMPL's RRT and QRRT keep nothing of a blocked step: the two sides would plan differently.
             std::fprintf(stderr, "qsplan bench: --vs-ompl compares like with like, and OMPL keeps only whole steps; "
@@ -469,6 +487,8 @@ int bench(Args args) {
                          o.ompl_planner.c_str());
             return 2;
         }
+        std::fprintf(stderr, "qsplan bench: --vs-ompl: both sides check edges at states a resolution apart (qsplan plans "
+                             "with motion resolution); OMPL's paths are also certified (\"OMPL paths not certified\")\n");
     }
     std::vector<RunSpec> mine;
     for (const RunSpec& s : all)
