@@ -1,9 +1,16 @@
-# collision: the native checker, its broad and narrow phases, self pairs and lane path.
+# collision: the native checker (its scene, scalar query and lane model), its broad and narrow
+# phases, self pairs and lane path.
 add_library(qs_collision STATIC
   narrowphase.cpp
   broadphase.cpp
   self_pairs.cpp
+  scene.cpp
+  scene_near.cpp
+  scene_pairs.cpp
+  first_link.cpp
+  lane_model.cpp
   collision.cpp
+  describe.cpp
   collision_lanes_sse2.cpp
   grown_model.cpp
 )
