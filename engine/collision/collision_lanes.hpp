@@ -5,11 +5,12 @@
 // its verdicts. What the lanes do not decide (the exact tests past their cheap accept and reject
 // shortcuts) goes back to the scalar narrow phase, one lane at a time, through the callbacks.
 //
-// One body of code (collision_lanes_impl.hpp) is compiled three times: SSE2 (2 lanes, the
-// default build's instruction set), AVX2 (4) and AVX-512 (8) in their own translation units,
-// which are entered only after a run-time CPU check (collision.cpp). The structures here are
-// plain data with raw pointers so that those translation units instantiate no shared inline or
-// template code (a copy of which, built with AVX, the linker could pick for the whole program).
+// One body of code (collision_lanes_impl.hpp and its parts in lanes/) is compiled three times:
+// SSE2 (2 lanes, the default build's instruction set), AVX2 (4) and AVX-512 (8) in their own
+// translation units, which are entered only after a run-time CPU check (collision.cpp). The
+// structures here are plain data with raw pointers so that those translation units instantiate
+// no shared inline or template code (a copy of which, built with AVX, the linker could pick for
+// the whole program).
 #include <cstddef>
 #include <cstdint>
 
@@ -18,11 +19,11 @@
 namespace qs::lanes {
 
 // Up to this many obstacles the checker scans them all (ObstacleMode::Scan), and the lane path
-// broadcasts their boxes once per call.
+// broadcasts their boxes once per call (the scene's kLinearObstacles).
 constexpr std::uint32_t kLinearObstacles = 8;
 
 // ShapeKind and BaseMode (engine/core/model.hpp) as the lanes read them from plain bytes;
-// collision.cpp asserts that they agree.
+// lane_model.cpp asserts that they agree, and that the limits below are the scene's.
 constexpr std::uint8_t kBox = 0, kSphere = 1, kCapsule = 2;  // ShapeKind
 constexpr std::uint8_t kNone = 0, kR2 = 1, kSE2 = 2, kR3 = 3, kSE3 = 4;  // BaseMode
 
@@ -119,7 +120,7 @@ struct Model {
     std::uint8_t group_begin[kLinearObstacles + 1], group_member[kLinearObstacles];
     const std::uint32_t *pair_a, *pair_b;
     double base_rot[9], base_pos[3];  // a fixed base's pose (read per call: callers may move it)
-    bool world_planar;   // NativeChecker::Impl::planar
+    bool world_planar;   // CollisionScene::planar
     bool ball;           // few enough obstacles for the reach-ball test
     // How a body's obstacles are found. Plane scenes beyond the masks (the grid) take the scalar
     // path: the union box of distant lanes holds too many candidates, and a grid query per lane
@@ -127,8 +128,8 @@ struct Model {
     ObstacleMode obstacle_mode;
     Masks masks;
     Near near;
-    void* context;  // the NativeChecker::Impl, for the callbacks
-    // The scalar exact tests (collision.cpp), the same functions the scalar path calls. noexcept:
+    void* context;  // the CollisionScene (read only), for the callbacks
+    // The scalar exact tests (lane_model.cpp), the same functions the scalar path calls. noexcept:
     // the lane units are built without exceptions (engine/CMakeLists.txt).
     bool (*obstacle_exact)(void* context, const Shape& s, std::uint32_t k) noexcept;
     bool (*pair_exact)(void* context, const Shape& a, const Shape& b) noexcept;
@@ -138,7 +139,7 @@ struct Model {
 
 struct Query {
     std::uint8_t base;  // BaseMode
-    bool planar;        // the planar path (NativeChecker::Impl::planar_path)
+    bool planar;        // the planar path (planar_path, scene.hpp)
     std::uint32_t body_begin, body_end, pair_begin, pair_end;
     // Per self pair of the level, in order: the scratch offsets (in lane vectors) of its bodies.
     const std::uint32_t* pair_scratch;
