@@ -9,8 +9,8 @@
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   # The collision checker's lane path and the nearest index's key kernel for wider registers, one
   # translation unit per instruction set, entered only after a run-time CPU check (simd.cpp,
-  # collision.cpp, nearest.cpp): the rest of the build, and so the program on a CPU without them,
-  # stays plain x86-64.
+  # collision/collision.cpp, nearest/search.cpp): the rest of the build, and so the program on a
+  # CPU without them, stays plain x86-64.
   set(QS_WIDE_LANES ON)
 else()
   set(QS_WIDE_LANES OFF)

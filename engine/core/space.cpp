@@ -20,6 +20,23 @@ void add_coord(Metric& m, CoordKind kind, double lo, double hi) {
     m.upper.push_back(hi);
 }
 
+// Metric::layout, joints_begin and joints_wrap for the blocks metric_for has just laid out.
+void set_layout(Metric& m, const Level& level) {
+    const auto stride = static_cast<std::uint32_t>(m.stride());
+    m.joints_begin = stride - static_cast<std::uint32_t>(level.joint_dofs);
+    for (std::size_t k = m.joints_begin; k < stride; ++k) m.joints_wrap = m.joints_wrap || m.kind[k] == CoordKind::Wrapped;
+    const bool joints = level.joint_dofs > 0;
+    switch (level.base) {
+        case BaseMode::None: m.layout = joints ? MetricLayout::Joints : MetricLayout::Generic; break;
+        case BaseMode::R2: m.layout = joints ? MetricLayout::R2 : MetricLayout::Joints; break;
+        case BaseMode::R3: m.layout = joints ? MetricLayout::R3 : MetricLayout::Joints; break;
+        case BaseMode::SE2: m.layout = MetricLayout::SE2; break;
+        case BaseMode::SE3: m.layout = MetricLayout::SE3; break;
+    }
+    if (m.layout == MetricLayout::Joints) m.joints_begin = 0;  // one block: the base's, or the joints'
+    if (m.layout == MetricLayout::Generic) m.joints_begin = stride, m.joints_wrap = false;
+}
+
 }  // namespace
 
 double wrap_angle(double a) {
@@ -90,6 +107,7 @@ Metric metric_for(const Level& level) {
         m.extent += m.block_weight[b] * (m.block_is_quat[b] ? kPi / 2 : std::sqrt(sq[b]));
     m.euclidean = m.block_weight.size() == 1 && m.block_weight[0] == 1 && !m.block_is_quat[0] &&
                   std::all_of(m.kind.begin(), m.kind.end(), [](CoordKind k) { return k == CoordKind::Linear; });
+    set_layout(m, level);
     return m;
 }
 

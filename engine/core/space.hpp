@@ -17,6 +17,15 @@ namespace qs {
 
 enum class CoordKind : std::uint8_t { Linear, Wrapped, Quat };
 
+// The blocks of a metric as metric_for lays them out, for code that specialises on them (the
+// nearest-neighbour index's kernels): [position block] [rotation block] [joint block].
+//   Joints: one weight-1 block (a joint-only level, or an R^2 or R^3 base without joints);
+//   R2, R3: a weight-1 position block of 2 or 3 coordinates, then a weight-1 joint block;
+//   SE2, SE3: a position block, the rotation block (SE(2)'s wrapped angle, SE(3)'s quaternion),
+//     then a weight-1 joint block if the level has joints;
+//   Generic: anything else (hand-built metrics; a level without coordinates).
+enum class MetricLayout : std::uint8_t { Generic, Joints, R2, R3, SE2, SE3 };
+
 struct Metric {
     std::vector<CoordKind> kind;         // per storage coordinate
     std::vector<std::uint8_t> block;     // per storage coordinate
@@ -28,6 +37,11 @@ struct Metric {
     // R3 levels), for which distance and interpolate take a straight loop with the general
     // path's operations in its order, so the same bits. Hand-built metrics may leave it false.
     bool euclidean = false;
+    // The layout metric_for built (hand-built metrics may leave it Generic), and where its joint
+    // block starts: [joints_begin, stride) (stride when there is none; 0 for Joints).
+    MetricLayout layout = MetricLayout::Generic;
+    std::uint32_t joints_begin = 0;
+    bool joints_wrap = false;  // a wrapped coordinate in the joint block
 
     [[nodiscard]] std::size_t stride() const { return kind.size(); }
 };

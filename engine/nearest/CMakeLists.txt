@@ -1,6 +1,7 @@
 # nearest: the nearest-neighbour index over a space, and its key kernels.
 add_library(qs_nearest STATIC
-  nearest.cpp
+  kd_tree.cpp
+  search.cpp
   nearest_keys_sse2.cpp
 )
 if(QS_WIDE_LANES)

@@ -1,35 +1,31 @@
 #pragma once
 // Exact nearest neighbour of a planner tree under a level's metric (engine/core/space.hpp).
 //
-// An incremental bucketed kd-tree over the storage coordinates. It indexes the tree's own
-// configuration buffer (stride doubles per node id), reading through the vector on every call, so
-// the vector may grow and reallocate between calls (a node's coordinates must not change once
-// inserted). On joint-only, SE(2) and SE(3) levels without wrapped joints (the arms, the KUKA,
-// the snakes) the leaves also keep a float copy of their nodes' coordinates, SoA, for a
-// vectorised filter (4 x stride bytes per slot: a float lower bound of each distance), and
-// while a joint-only tree is small (up to 16 or 64 x stride^2 ids) a query scans one flat float copy
-// of all nodes with that filter instead of walking the kd-tree (see nearest.cpp). Leaves are
-// fixed-capacity buckets split at the median of their widest weighted coordinate; a subtree that
-// becomes unbalanced (a child holding more than 3/4 of it) is rebuilt at medians, so the depth
-// stays logarithmic whatever the insertion order (a tree advancing along a corridor inserts in
-// sorted order). Every kd node keeps the bounding box of the points below it (an arc for wrapped
-// angles, which may span the seam), so a query far from the tree, as most RRT samples are, prunes
-// whole subtrees by the metric's lower bound over a box (wrapped angles and the sign ambiguity of
-// quaternions included). Leaves are scanned by a distance kernel specialised once per metric
-// layout: a lower bound for every node of the leaf first (vectorised, no sqrt or acos), then
-// qs::distance, with its exact operations, for the few nodes the bound cannot reject.
+// Contract: nearest(q) returns the live node that minimises qs::distance(metric, q, node), ties
+// going to the lowest id; -1 when no node is live. The answer is exact: every shortcut is a lower
+// bound with a margin for rounding, and the winner is chosen by qs::distance's own value. The
+// index reads the tree's configuration buffer (stride doubles per id) on every call, so the
+// vector may grow and reallocate between calls; a node's coordinates must not change once
+// inserted. Not thread-safe for concurrent insert/erase; concurrent nearest() calls on an
+// unchanging index are safe (queries allocate nothing and keep their state on the stack).
 //
-// The result is exactly the node that minimises qs::distance (ties: the lowest id); pruning keeps
-// a tiny safety margin for rounding (see nearest.cpp), which costs no measurable speed.
-// Not thread-safe for concurrent insert/erase; concurrent nearest() calls on an unchanging index
-// are safe (queries allocate nothing and keep their state on the stack).
+// How, one operation a file:
+//   kd_tree.cpp        an incremental bucketed kd-tree over the storage coordinates, its boxes
+//                      (arcs for wrapped angles) and the scapegoat rebuilds that keep it
+//                      logarithmically deep whatever the insertion order;
+//   bounds.hpp         the metric's lower bound over a box, with its rounding proof and margin;
+//   exact_kernels.hpp  leaf scans in doubles, specialised per Metric::layout;
+//   float_filters.hpp  the float copies' filters (joint-only levels; SE(2) and SE(3)) and why
+//                      they never reject a nearer node;
+//   flat_scan.hpp      small joint-only trees: one scan of a flat float copy instead of the tree;
+//   search.cpp         the depth-first search and the choice among the above.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "engine/nearest/nearest_keys.hpp"
 #include "engine/core/simd.hpp"
 #include "engine/core/space.hpp"
+#include "engine/nearest/nearest_keys.hpp"
 
 namespace qs {
 
@@ -57,7 +53,7 @@ public:
     bool set_simd(SimdIsa isa);
     [[nodiscard]] SimdIsa simd() const { return isa_; }
 
-    static constexpr std::uint32_t kBucket = 32;     // ids per leaf (BENCHMARKS.md, "Nearest neighbours")
+    static constexpr std::uint32_t kBucket = 32;     // ids per leaf
     // Joint-only levels: up to flat_max_ inserted ids (erased ones included; 64 x stride^2 with
     // the AVX2 kernel, 16 x stride^2 with SSE2, at most kFlatMax), queries scan the flat float
     // copy instead of the kd-tree.
@@ -74,17 +70,27 @@ private:
     static constexpr std::uint16_t kLeaf = 0xffff;
     static constexpr std::uint32_t kNone = 0xffffffff;
 
-    // The metric's shape, for the specialised kernels (nearest.cpp); Generic covers any other.
-    enum class Layout : std::uint8_t { Joints, R2, R3, SE2, SE3, Generic };
+    // Which float copies the index keeps, and so which filter a query takes (float_filters.hpp).
+    // It only moves down: FlatScan to JointsTree when the tree outgrows the flat copy, and any to
+    // Exact when a coordinate beyond the filters' range arrives, until clear().
+    enum class Floats : std::uint8_t {
+        FlatScan,    // joint-only, no wrapped joint: the flat copy of every node, and the leaves'
+        JointsTree,  // the same without the flat copy
+        Pose,        // SE(2), SE(3) without wrapped joints: the leaves' copies
+        Exact,       // none: the double kernels alone
+    };
 
     [[nodiscard]] double coord(const double* pts, std::uint32_t id, std::size_t k) const;
     [[nodiscard]] float* box(std::uint32_t node) { return boxes_.data() + static_cast<std::size_t>(node) * 2 * stride_; }
+    [[nodiscard]] bool leaf_floats() const { return floats_ != Floats::Exact; }  // bucket_f_ is kept
     std::uint32_t new_node();
     std::uint32_t new_bucket();
     void put(std::uint32_t bucket, std::uint32_t slot, std::uint32_t id);
-    void put_floats(float* slot, std::uint32_t id);  // slot: row 0 of a chunk of kBucket floats a row
-    [[nodiscard]] bool flat() const { return flat_live_; }
-    void drop_flat();  // the tree outgrew the flat copy: free it for good (until clear())
+    // Writes id's floats at slot (row 0 of a chunk of kBucket floats a row); false when one is
+    // beyond the filters' range (and written as 0).
+    [[nodiscard]] bool put_floats(float* slot, std::uint32_t id);
+    void drop_flat();    // the tree outgrew the flat copy: free it for good (until clear())
+    void drop_floats();  // a coordinate beyond the filters' range: free every float copy
     void set_box(std::uint32_t node, const std::uint32_t* first, const std::uint32_t* last);
     void grow_box(std::uint32_t node, std::uint32_t id);
     std::uint32_t build(std::uint32_t* first, std::uint32_t* last);
@@ -94,10 +100,7 @@ private:
     Metric metric_;
     const std::vector<double>* points_;
     std::size_t stride_;
-    double slack_abs_;  // see nearest.cpp
-    Layout layout_ = Layout::Generic;
-    bool joints_wrap_ = false;  // a wrapped coordinate in the joint block
-    std::uint32_t joints_begin_ = 0;
+    double slack_abs_;  // see bounds.hpp
 
     // Per-block layout of the metric, for the generic bound.
     std::vector<std::uint32_t> block_begin_, block_end_;
@@ -106,18 +109,15 @@ private:
     std::vector<Node> nodes_;
     std::vector<float> boxes_;               // per node: stride lows, then stride highs (outward-rounded)
     std::vector<std::uint32_t> bucket_ids_;  // kBucket slots per bucket
-    // Joint-only levels without wrapped joints: each bucket's coordinates as floats, SoA (stride
-    // rows of kBucket), for the leaf filter (nearest.cpp, JointsFloat).
+    // Unless Floats::Exact: each bucket's coordinates as floats, SoA (stride rows of kBucket).
     std::vector<float> bucket_f_;
-    bool float_layout_ = false;  // bucket_f_ is kept: joint-only levels, SE(2) and SE(3) without wrapped joints
-    bool flat_layout_ = false;   // joint-only levels without wrapped joints: the flat scan and JointsFloat
-    bool float_ok_ = false;  // no coordinate beyond the filter's range so far
+    Floats floats_ = Floats::Exact;
+    Floats initial_floats_ = Floats::Exact;  // what the metric's layout allows (and clear() restores)
     double float_abs_max_ = 0;  // the largest |coordinate| in the float copy (PoseFilter's M)
-    // While flat(): every inserted id's floats, in chunks laid out as buckets (id i in chunk
-    // i / kBucket, slot i % kBucket); an erased id's are +infinity. Freed once the tree outgrows it.
+    // While FlatScan: every inserted id's floats, in chunks laid out as buckets (id i in chunk
+    // i / kBucket, slot i % kBucket); an erased id's are +infinity.
     std::vector<float> flat_;
     std::uint32_t flat_max_ = 0;  // set by set_simd
-    bool flat_live_ = false;      // flat_ holds every inserted id
     nearest_keys::Fn keys_ = nullptr;
     SimdIsa isa_ = SimdIsa::Sse2;
     std::vector<std::uint32_t> free_nodes_, free_buckets_;

@@ -1,9 +1,9 @@
 #pragma once
-// The key kernel of qs::NearestIndex's flat scan of small trees (nearest.cpp, scan_flat and
-// JointsFilter): for slots stored as floats in chunks of kChunk (stride rows of kChunk floats
-// each, a leaf's layout), the keys sum_k (p_k - q_k)^2 in float, k in order, one slot per lane. Every build computes the same bits
-// (the same operations per lane, no FMA), so the instruction set changes the speed, never the
-// filter's verdicts.
+// The key kernel of qs::NearestIndex's flat scan of small trees (flat_scan.hpp, and
+// JointsFilter in float_filters.hpp): for slots stored as floats in chunks of kChunk (stride rows
+// of kChunk floats each, a leaf's layout), the keys sum_k (p_k - q_k)^2 in float, k in order, one
+// slot per lane. Every build computes the same bits (the same operations per lane, no FMA), so
+// the instruction set changes the speed, never the filter's verdicts.
 //
 // One body (nearest_keys_impl.hpp) is compiled for SSE2 (the default build's instruction set)
 // and for AVX2 in its own translation unit, entered only after a run-time CPU check
