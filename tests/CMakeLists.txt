@@ -10,9 +10,8 @@ function(qs_test name)
   endif()
 endfunction()
 
-# Hand-built models for engine tests that must not depend on the compiler.
-add_library(qs_test_support STATIC support/toy_models.cpp)
-target_link_libraries(qs_test_support PUBLIC qs_core)
+# Hand-built models for engine tests that must not depend on the compiler: qs_toy_models
+# (tools/scenes/, which the collision benchmark shares).
 
 # Generated problems (issue 15): the generator, its independent re-check (own kinematics and FCL
 # shapes) and the pipeline runner; a library so that the property and oracle tests share them.
@@ -21,32 +20,32 @@ add_library(qs_problem_gen STATIC support/problem_gen.cpp support/problem_check.
 target_link_libraries(qs_problem_gen PUBLIC qs_dsl qs_engine qs_fcl)
 
 # Kinematics and collision (col): unit tests and the native-vs-FCL differential test.
-qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_core qs_test_support LABEL unit)
-qs_test(test_collision SOURCES test_collision.cpp support/bvh.cpp LIBS qs_collision qs_fcl qs_test_support LABEL unit)
-qs_test(test_simd SOURCES test_simd.cpp LIBS qs_engine qs_dsl qs_test_support LABEL unit)
+qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_core qs_toy_models LABEL unit)
+qs_test(test_collision SOURCES test_collision.cpp support/bvh.cpp LIBS qs_collision qs_fcl qs_toy_models LABEL unit)
+qs_test(test_simd SOURCES test_simd.cpp LIBS qs_engine qs_dsl qs_toy_models LABEL unit)
 # The lane path's wide translation units may define nothing but their entry points (a weak
 # inline copy built with AVX could replace the plain one program-wide).
 add_test(NAME lanes_symbols COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lanes_symbols_test.sh
          $<TARGET_FILE:qs_collision> $<TARGET_FILE:qs_nearest>)
 set_tests_properties(lanes_symbols PROPERTIES LABELS unit)
-qs_test(test_differential SOURCES test_differential.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
-qs_test(test_certified SOURCES test_certified.cpp LIBS qs_engine qs_fcl qs_dsl qs_test_support LABEL unit)
+qs_test(test_differential SOURCES test_differential.cpp LIBS qs_engine qs_fcl qs_dsl qs_toy_models LABEL unit)
+qs_test(test_certified SOURCES test_certified.cpp LIBS qs_engine qs_fcl qs_dsl qs_toy_models LABEL unit)
 
 qs_test(test_nearest SOURCES test_nearest.cpp LIBS qs_nearest LABEL unit)
 qs_test(test_nearest_leaf SOURCES test_nearest_leaf.cpp LIBS qs_nearest LABEL unit)
 
 # The planner (plan): fibers, edge validation, paths, QRRT; the qsplan command end to end.
-qs_test(test_fiber SOURCES test_fiber.cpp LIBS qs_engine qs_test_support LABEL unit)
-qs_test(test_motion SOURCES test_motion.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
-qs_test(test_path SOURCES test_path.cpp LIBS qs_engine qs_test_support LABEL unit)
-qs_test(test_qrrt SOURCES test_qrrt.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
+qs_test(test_fiber SOURCES test_fiber.cpp LIBS qs_engine qs_toy_models LABEL unit)
+qs_test(test_motion SOURCES test_motion.cpp LIBS qs_engine qs_fcl qs_toy_models LABEL unit)
+qs_test(test_path SOURCES test_path.cpp LIBS qs_engine qs_toy_models LABEL unit)
+qs_test(test_qrrt SOURCES test_qrrt.cpp LIBS qs_engine qs_fcl qs_toy_models LABEL unit)
 qs_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_plan_cli qsplan)
 target_compile_definitions(test_plan_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")
 
 if(QSPLAN_WITH_OMPL)  # else configured without OMPL on purpose (-DQSPLAN_WITH_OMPL=OFF)
   qs_test(test_ompl_bridge SOURCES test_ompl_bridge.cpp
-          LIBS qs_ompl_bridge qs_test_support qs_dsl nlohmann_json::nlohmann_json LABEL unit)
+          LIBS qs_ompl_bridge qs_toy_models qs_dsl nlohmann_json::nlohmann_json LABEL unit)
   # It also runs the tool as the benchmark will, one process per planning run.
   add_dependencies(test_ompl_bridge qsplan_ompl)
   target_compile_definitions(test_ompl_bridge PRIVATE QS_OMPL_TOOL="$<TARGET_FILE:qsplan_ompl>")
@@ -83,7 +82,7 @@ if(TARGET qsplan_ompl)
 endif()
 
 # qsplan bench (tools/bench): units, then the command end to end on tests/bench/tiny.qs.
-qs_test(test_bench_enumerate SOURCES test_bench_enumerate.cpp LIBS qs_bench qs_test_support LABEL unit)
+qs_test(test_bench_enumerate SOURCES test_bench_enumerate.cpp LIBS qs_bench qs_toy_models LABEL unit)
 qs_test(test_bench_log SOURCES test_bench_log.cpp LIBS qs_bench LABEL unit)
 qs_test(test_bench_stats SOURCES test_bench_stats.cpp LIBS qs_bench LABEL unit)
 set_tests_properties(test_bench_enumerate test_bench_log test_bench_stats PROPERTIES LABELS "unit;bench")

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "engine/planner/qrrt.hpp"
-#include "support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 #include "tools/bench/enumerate.hpp"
 #include "tools/bench/plan.hpp"
 #include "tools/bench/sweep.hpp"

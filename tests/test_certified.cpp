@@ -14,7 +14,7 @@
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/planner/qrrt.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 using namespace qs;
 

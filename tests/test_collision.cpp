@@ -13,7 +13,7 @@
 #include "engine/collision/narrowphase.hpp"
 #include "engine/collision/self_pairs.hpp"
 #include "tests/support/bvh.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 using namespace qs;
 

@@ -31,7 +31,7 @@
 #include "engine/collision/grown_model.hpp"
 #include "engine/core/kinematics.hpp"
 #include "engine/core/space.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 using namespace qs;
 

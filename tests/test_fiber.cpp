@@ -14,7 +14,7 @@
 #include "engine/core/kinematics.hpp"
 #include "engine/core/rng.hpp"
 #include "engine/core/space.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "engine/core/kinematics.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 using namespace qs;
 

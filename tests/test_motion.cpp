@@ -15,7 +15,7 @@
 #include "engine/planner/motion.hpp"
 #include "engine/core/space.hpp"
 #include "engine/core/sweep.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 namespace {
 

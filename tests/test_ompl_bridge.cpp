@@ -26,7 +26,7 @@
 #include "dsl/frontend.hpp"
 #include "engine/planner/qrrt.hpp"
 #include "engine/core/space.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 #include "tools/ompl/run.hpp"
 #include "tools/ompl/spaces.hpp"
 

@@ -11,7 +11,7 @@
 #include "engine/core/rng.hpp"
 #include "engine/core/space.hpp"
 #include "engine/planner/tree.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/planner/motion.hpp"
 #include "engine/planner/qrrt.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 namespace {
 

@@ -18,7 +18,7 @@
 
 #include "dsl/frontend.hpp"
 #include "engine/collision/collision.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 using namespace qs;
 

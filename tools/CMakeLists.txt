@@ -1,5 +1,6 @@
 # The qsplan command, benchmarks, fuzz targets.
 add_subdirectory(common)
+add_subdirectory(scenes)
 
 add_executable(qsplan
   qsplan/main.cpp
@@ -47,7 +48,7 @@ target_link_libraries(bench_nn PRIVATE qs_nearest)
 
 # Collision throughput, native vs FCL (BENCHMARKS.md, "Collision throughput").
 add_executable(bench_collision bench_collision.cpp)
-target_link_libraries(bench_collision PRIVATE qs_collision qs_fcl qs_dsl qs_test_support)
+target_link_libraries(bench_collision PRIVATE qs_collision qs_fcl qs_dsl qs_toy_models)
 
 # The OMPL comparison tool (issue 5), from Debian's libompl-dev (tools/install-deps.sh installs it).
 # Its absence is a configure error, so that its tests (test_ompl_bridge, bench_vs_ompl_test) never

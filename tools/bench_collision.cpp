@@ -5,7 +5,7 @@
 // The whole batch goes through twice: as a planner's edge checks use the checker (first_collision,
 // which stops at a hit; the sweep resumes after it) and as a batch of independent queries
 // (collisions: a verdict for each configuration, the batched query's own form).
-// Scenes: the toy robots among random obstacles (tests/support/toy_models.hpp,
+// Scenes: the toy robots among random obstacles (tools/scenes/toy_models.hpp,
 // collision_scenes) and every robots/*.qs file as written.
 //
 //   bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free] [--repeat R]
@@ -26,7 +26,7 @@
 #include "dsl/frontend.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 using namespace qs;
 

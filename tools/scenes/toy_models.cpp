@@ -1,4 +1,4 @@
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 #include <cmath>
 #include <random>

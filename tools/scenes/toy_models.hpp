@@ -1,6 +1,7 @@
 #pragma once
-// Hand-built models for engine tests that must not depend on the .qs compiler. They follow the
-// filling rules of engine/core/model.hpp exactly, as the compiler does.
+// Hand-built models for engine tests that must not depend on the .qs compiler, and the scenes of
+// the collision benchmark (tools/bench_collision.cpp). They follow the filling rules of
+// engine/core/model.hpp exactly, as the compiler does.
 #include <cstdint>
 #include <random>
 #include <string>
