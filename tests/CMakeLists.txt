@@ -21,7 +21,13 @@ target_link_libraries(qs_problem_gen PUBLIC qs_dsl qs_engine qs_fcl)
 
 # Kinematics and collision (col): unit tests and the native-vs-FCL differential test.
 qs_test(test_kinematics SOURCES test_kinematics.cpp LIBS qs_core qs_toy_models LABEL unit)
-qs_test(test_collision SOURCES test_collision.cpp support/bvh.cpp LIBS qs_collision qs_fcl qs_toy_models LABEL unit)
+# Collision, one suite per part of the room: narrow phase, broad phases, the native checker
+# (against an all-pairs reference), self-pair proofs.
+qs_test(test_narrowphase SOURCES test_narrowphase.cpp LIBS qs_collision LABEL unit)
+qs_test(test_broadphase SOURCES test_broadphase.cpp support/bvh.cpp LIBS qs_collision LABEL unit)
+qs_test(test_native_checker SOURCES test_native_checker.cpp support/collision_reference.cpp
+        LIBS qs_collision qs_fcl qs_toy_models LABEL unit)
+qs_test(test_self_pairs SOURCES test_self_pairs.cpp LIBS qs_collision qs_toy_models LABEL unit)
 qs_test(test_simd SOURCES test_simd.cpp LIBS qs_engine qs_dsl qs_toy_models LABEL unit)
 # The lane path's wide translation units may define nothing but their entry points (a weak
 # inline copy built with AVX could replace the plain one program-wide).
