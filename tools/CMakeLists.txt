@@ -44,11 +44,11 @@ target_link_libraries(qs_bench PUBLIC qs_tool_common qs_dsl qs_engine qs_fcl nlo
 
 # Nearest-neighbour query benchmark (BENCHMARKS.md, "Nearest neighbours").
 add_executable(bench_nn bench_nn.cpp)
-target_link_libraries(bench_nn PRIVATE qs_nearest)
+target_link_libraries(bench_nn PRIVATE qs_nearest qs_tool_common)
 
 # Collision throughput, native vs FCL (BENCHMARKS.md, "Collision throughput").
 add_executable(bench_collision bench_collision.cpp)
-target_link_libraries(bench_collision PRIVATE qs_collision qs_fcl qs_dsl qs_toy_models)
+target_link_libraries(bench_collision PRIVATE qs_collision qs_fcl qs_dsl qs_toy_models qs_tool_common)
 
 # The OMPL comparison tool (issue 5), from Debian's libompl-dev (tools/install-deps.sh installs it).
 # Its absence is a configure error, so that its tests (test_ompl_bridge, bench_vs_ompl_test) never
@@ -76,4 +76,4 @@ endif()
 # The .qs front end: fuzz target (tools/fuzz) and benchmark (BENCHMARKS.md, "Front end").
 add_subdirectory(fuzz)
 add_executable(bench_frontend bench_frontend.cpp)
-target_link_libraries(bench_frontend PRIVATE qs_dsl)
+target_link_libraries(bench_frontend PRIVATE qs_dsl qs_tool_common)

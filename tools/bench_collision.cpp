@@ -26,6 +26,7 @@
 #include "dsl/frontend.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
+#include "tools/common/cli_args.hpp"
 #include "tools/scenes/toy_models.hpp"
 
 using namespace qs;
@@ -172,20 +173,39 @@ void run(const std::string& name, const Model& m, std::size_t n) {
 
 }  // namespace
 
+constexpr const char* kUsage =
+    "usage: bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free] [--repeat R]\n";
+
 int main(int argc, char** argv) {
     std::size_t n = 100000;
     std::string robots = "robots", only;
-    for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--configs") && i + 1 < argc) n = std::strtoull(argv[++i], nullptr, 10);
-        else if (!std::strcmp(argv[i], "--robots") && i + 1 < argc) robots = argv[++i];
-        else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
-        else if (!std::strcmp(argv[i], "--native-only")) native_only = true;
-        else if (!std::strcmp(argv[i], "--no-free")) free_sweep = false;
-        else if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
-        else {
-            std::fprintf(stderr, "usage: bench_collision [--configs N] [--robots DIR] [--only SUBSTRING] [--native-only] [--no-free] "
-                                 "[--repeat R]\n");
-            return 2;
+    const std::vector<std::string_view> args = cmdline::arguments(argc, argv);
+    cmdline::Reader in(args);
+    const auto bad = [](const std::string& why) { return cmdline::usage_error("bench_collision", why, kUsage); };
+    while (!in.done()) {
+        const std::string_view a = in.next();
+        if (a == "--native-only") {
+            native_only = true;
+        } else if (a == "--no-free") {
+            free_sweep = false;
+        } else if (a == "--configs" || a == "--robots" || a == "--only" || a == "--repeat") {
+            const auto v = in.value();
+            if (!v) return bad(std::string(a) + " needs a value");
+            if (a == "--robots") {
+                robots = *v;
+            } else if (a == "--only") {
+                only = *v;
+            } else if (a == "--configs") {
+                const auto c = cmdline::parse_number<std::size_t>(*v);
+                if (!c) return bad("--configs takes a whole number, not '" + std::string(*v) + "'");
+                n = *c;
+            } else {
+                const auto r = cmdline::parse_number<int>(*v);
+                if (!r) return bad("--repeat takes a whole number, not '" + std::string(*v) + "'");
+                repeat = std::max(1, *r);
+            }
+        } else {
+            return bad("unknown option '" + std::string(a) + "'");
         }
     }
     if (n == 0) n = 1;

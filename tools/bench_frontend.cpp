@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dsl/frontend.hpp"
+#include "tools/common/cli_args.hpp"
 
 namespace {
 
@@ -46,17 +47,29 @@ std::string make_file(int links, int obstacles) {
 
 }  // namespace
 
+constexpr const char* kUsage = "usage: bench_frontend [--links N] [--obstacles M] [--runs R] [--dump FILE.qs]\n";
+
 int main(int argc, char** argv) {
     int links = 100, obstacles = 1000, runs = 400;
-    const char* dump = nullptr;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--links")) links = std::atoi(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--obstacles")) obstacles = std::atoi(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--runs")) runs = std::atoi(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--dump")) dump = argv[i + 1];
+    std::string dump;
+    const std::vector<std::string_view> args = qs::cmdline::arguments(argc, argv);
+    qs::cmdline::Reader in(args);
+    const auto bad = [](const std::string& why) { return qs::cmdline::usage_error("bench_frontend", why, kUsage); };
+    while (!in.done()) {
+        const std::string_view a = in.next();
+        const auto v = in.value();
+        if (!v) return bad(std::string(a) + " needs a value");
+        if (a == "--dump") {
+            dump = *v;
+            continue;
+        }
+        if (a != "--links" && a != "--obstacles" && a != "--runs") return bad("unknown option '" + std::string(a) + "'");
+        const auto n = qs::cmdline::parse_number<int>(*v);
+        if (!n) return bad(std::string(a) + " takes a whole number, not '" + std::string(*v) + "'");
+        (a == "--links" ? links : a == "--obstacles" ? obstacles : runs) = *n;
     }
     const std::string text = make_file(links, obstacles);
-    if (dump) std::ofstream(dump) << text;
+    if (!dump.empty()) std::ofstream(dump) << text;
     auto first = qs::compile_source("bench.qs", text);
     if (!first) {
         std::fputs(qs::render(first.error()).c_str(), stderr);

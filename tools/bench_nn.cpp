@@ -23,6 +23,7 @@
 #include "engine/nearest/nearest.hpp"
 #include "engine/core/rng.hpp"
 #include "engine/core/space.hpp"
+#include "tools/common/cli_args.hpp"
 
 namespace {
 
@@ -181,26 +182,39 @@ void run_rrt(const Space& s, const std::vector<std::size_t>& sizes, std::size_t 
 
 }  // namespace
 
+constexpr const char* kUsage =
+    "usage: bench_nn [--max N] [--sizes N,N,...] [--queries Q] [--workload uniform|rrt|both] [--space NAME]\n";
+
 int main(int argc, char** argv) {
     std::size_t max_n = 1000000, queries = 10000;
     std::string workload = "both", only;
     std::vector<std::size_t> sizes;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (std::strcmp(argv[i], "--max") == 0) max_n = std::strtoull(argv[i + 1], nullptr, 10);
-        else if (std::strcmp(argv[i], "--queries") == 0) queries = std::strtoull(argv[i + 1], nullptr, 10);
-        else if (std::strcmp(argv[i], "--workload") == 0) workload = argv[i + 1];
-        else if (std::strcmp(argv[i], "--space") == 0) only = argv[i + 1];
-        else if (std::strcmp(argv[i], "--sizes") == 0) {
-            for (const char* c = argv[i + 1]; *c != 0;) {
-                char* end = nullptr;
-                const std::size_t v = std::strtoull(c, &end, 10);
-                if (end == c || v == 0) {
-                    std::fprintf(stderr, "bench_nn: --sizes wants increasing positive integers, e.g. 100,300,1000\n");
-                    return 2;
-                }
-                sizes.push_back(v);
-                c = *end == ',' ? end + 1 : end;
+    const std::vector<std::string_view> args = qs::cmdline::arguments(argc, argv);
+    qs::cmdline::Reader in(args);
+    const auto bad = [](const std::string& why) { return qs::cmdline::usage_error("bench_nn", why, kUsage); };
+    while (!in.done()) {
+        const std::string_view a = in.next();
+        const auto v = in.value();
+        if (!v) return bad(std::string(a) + " needs a value");
+        const auto count = [&](std::string_view text) { return qs::cmdline::parse_number<std::size_t>(text); };
+        if (a == "--max" || a == "--queries") {
+            const auto c = count(*v);
+            if (!c) return bad(std::string(a) + " takes a whole number, not '" + std::string(*v) + "'");
+            (a == "--max" ? max_n : queries) = *c;
+        } else if (a == "--workload") {
+            workload = *v;
+        } else if (a == "--space") {
+            only = *v;
+        } else if (a == "--sizes") {
+            for (std::string_view rest = *v; !rest.empty();) {
+                const std::size_t comma = std::min(rest.find(','), rest.size());
+                const auto c = count(rest.substr(0, comma));
+                if (!c || *c == 0) return bad("--sizes wants increasing positive integers, e.g. 100,300,1000");
+                sizes.push_back(*c);
+                rest = rest.substr(std::min(comma + 1, rest.size()));
             }
+        } else {
+            return bad("unknown option '" + std::string(a) + "'");
         }
     }
     if (sizes.empty())

@@ -1,6 +1,6 @@
 #include "tools/bench/plan.hpp"
 
-#include <charconv>
+#include "tools/common/cli_args.hpp"
 
 namespace qs::bench {
 
@@ -8,11 +8,11 @@ Expected<Shard, std::string> parse_shard(std::string_view text) {
     const std::size_t slash = text.find('/');
     const auto bad = [&] { return fail("--shard: expected I/N with 1 <= I <= N (1-based), not '" + std::string(text) + "'"); };
     if (slash == std::string_view::npos) return bad();
+    const auto index = cmdline::parse_number<decltype(Shard::index)>(text.substr(0, slash));
+    const auto count = cmdline::parse_number<decltype(Shard::count)>(text.substr(slash + 1));
+    if (!index || !count) return bad();
     Shard s;
-    const auto a = std::from_chars(text.data(), text.data() + slash, s.index);
-    const auto b = std::from_chars(text.data() + slash + 1, text.data() + text.size(), s.count);
-    if (a.ec != std::errc() || a.ptr != text.data() + slash || b.ec != std::errc() || b.ptr != text.data() + text.size())
-        return bad();
+    s.index = *index, s.count = *count;
     if (s.count < 1 || s.index < 1 || s.index > s.count) return bad();
     return s;
 }

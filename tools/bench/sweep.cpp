@@ -6,13 +6,17 @@
 #include <cstdio>
 #include <cmath>
 
+#include "tools/common/cli_args.hpp"
+
 namespace qs::bench {
 
 namespace {
 
 bool parse_double(std::string_view text, double& v) {
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    return ec == std::errc() && end == text.data() + text.size() && std::isfinite(v);
+    const auto n = cmdline::parse_number<double>(text);
+    if (!n || !std::isfinite(*n)) return false;
+    v = *n;
+    return true;
 }
 
 bool valid_name(std::string_view name) {

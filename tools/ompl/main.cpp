@@ -59,7 +59,6 @@
 // Exit status: 0 solved (or probe done), 1 not solved, 2 bad input. stdout gets a one-line summary.
 #include <sys/resource.h>
 
-#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -73,6 +72,7 @@
 
 #include "dsl/frontend.hpp"
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/cli_args.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "tools/ompl/run.hpp"
@@ -105,20 +105,13 @@ const char* kUsage =
     "                   [--independent-vertex-rngs] [--set NAME=VALUE]... [--out RESULT.json]\n"
     "                   [--memory-probe N] [--verbose]\n";
 
-template <class T>
-bool parse_number(std::string_view text, T& value) {
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    return ec == std::errc() && end == text.data() + text.size();
-}
-
 qs::Expected<Args, std::string> parse_args(int argc, char** argv) {
+    using qs::cmdline::parse_number;
     Args a;
-    for (int i = 1; i < argc; ++i) {
-        const std::string_view arg = argv[i];
-        const auto value = [&]() -> qs::Expected<std::string_view, std::string> {
-            if (i + 1 >= argc) return qs::fail(std::string(arg) + " needs a value");
-            return std::string_view(argv[++i]);
-        };
+    const std::vector<std::string_view> args = qs::cmdline::arguments(argc, argv);
+    qs::cmdline::Reader in(args);
+    while (!in.done()) {
+        const std::string_view arg = in.next();
         if (arg == "--verbose" || arg == "--no-simplify" || arg == "--independent-vertex-rngs") {
             (arg == "--verbose" ? a.verbose : arg == "--no-simplify" ? a.no_simplify : a.independent_vertex_rngs) = true;
             continue;
@@ -128,8 +121,8 @@ qs::Expected<Args, std::string> parse_args(int argc, char** argv) {
             a.file = arg;
             continue;
         }
-        auto v = value();
-        if (!v) return qs::fail(v.error());
+        const auto v = in.value();
+        if (!v) return qs::fail(std::string(arg) + " needs a value");
         const std::string_view text = *v;
         if (arg == "--planner") {
             if (text == "qrrt") a.planner = PlannerKind::Qrrt;
@@ -142,21 +135,18 @@ qs::Expected<Args, std::string> parse_args(int argc, char** argv) {
             if (text.empty()) return qs::fail(std::string("--levels: a comma-separated list of level names"));
             a.levels = std::string(text);
         } else if (arg == "--iterations") {
-            std::uint64_t n = 0;
-            if (!parse_number(text, n)) return qs::fail("--iterations: not a whole number: " + std::string(text));
-            a.iterations = n;
+            a.iterations = parse_number<std::uint64_t>(text);
+            if (!a.iterations) return qs::fail("--iterations: not a whole number: " + std::string(text));
         } else if (arg == "--checker") {
             if (text == "fcl") a.native = false;
             else if (text == "native") a.native = true;
             else return qs::fail("--checker: fcl or native, not " + std::string(text));
         } else if (arg == "--seed") {
-            std::uint64_t s = 0;
-            if (!parse_number(text, s)) return qs::fail("--seed: not a whole number: " + std::string(text));
-            a.seed = s;
+            a.seed = parse_number<std::uint64_t>(text);
+            if (!a.seed) return qs::fail("--seed: not a whole number: " + std::string(text));
         } else if (arg == "--time") {
-            double t = 0;
-            if (!parse_number(text, t) || !(t > 0)) return qs::fail("--time: not a positive number: " + std::string(text));
-            a.time = t;
+            a.time = parse_number<double>(text);
+            if (!a.time || !(*a.time > 0)) return qs::fail("--time: not a positive number: " + std::string(text));
         } else if (arg == "--set") {
             auto o = qs::parse_override(text);
             if (!o) return qs::fail("--set: " + o.error());
@@ -164,9 +154,9 @@ qs::Expected<Args, std::string> parse_args(int argc, char** argv) {
         } else if (arg == "--out") {
             a.out = text;
         } else if (arg == "--memory-probe") {
-            std::size_t n = 0;
-            if (!parse_number(text, n) || n < 2) return qs::fail("--memory-probe: a node count >= 2, not " + std::string(text));
-            a.memory_probe = n;
+            const auto n = parse_number<std::size_t>(text);
+            if (!n || *n < 2) return qs::fail("--memory-probe: a node count >= 2, not " + std::string(text));
+            a.memory_probe = *n;
         } else {
             return qs::fail("unknown option " + std::string(arg));
         }

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +19,7 @@
 
 #include "dsl/frontend.hpp"
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/cli_args.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/core/setting_names.hpp"
 #include "tools/bench/enumerate.hpp"
@@ -91,20 +91,12 @@ struct Options {
     std::vector<std::string> merge_inputs;
 };
 
-template <class T>
-bool parse_whole(std::string_view text, T& v) {
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    return ec == std::errc() && end == text.data() + text.size();
-}
-
 Expected<Options, std::string> parse(Args args) {
+    using cmdline::parse_number;
     Options o;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string_view a = args[i];
-        const auto value = [&]() -> Expected<std::string_view, std::string> {
-            if (i + 1 >= args.size()) return fail(std::string(a) + " needs a value");
-            return args[++i];
-        };
+    cmdline::Reader in(args);
+    while (!in.done()) {
+        const std::string_view a = in.next();
         const auto flag = [&](std::string_view name, bool& target) {
             if (a != name) return false;
             target = true;
@@ -126,26 +118,23 @@ Expected<Options, std::string> parse(Args args) {
             o.file = a;
             continue;
         }
-        auto v = value();
-        if (!v) return fail(v.error());
+        const auto v = in.value();
+        if (!v) return fail(std::string(a) + " needs a value");
         const std::string_view t = *v;
         const auto bad = [&](const char* what) { return fail(std::string(a) + ": " + what + ", not '" + std::string(t) + "'"); };
         if (a == "--runs") {
-            std::uint32_t n = 0;
-            if (!parse_whole(t, n) || n < 1) return bad("a whole number >= 1");
-            o.runs = n;
+            const auto n = parse_number<std::uint32_t>(t);
+            if (!n || *n < 1) return bad("a whole number >= 1");
+            o.runs = *n;
         } else if (a == "--seed") {
-            std::uint64_t n = 0;
-            if (!parse_whole(t, n)) return bad("a whole number");
-            o.seed = n;
+            o.seed = parse_number<std::uint64_t>(t);
+            if (!o.seed) return bad("a whole number");
         } else if (a == "--time") {
-            double s = 0;
-            if (!parse_whole(t, s) || !(s > 0) || !(s < 1e8)) return bad("a positive number of seconds");
-            o.time = s;
+            o.time = parse_number<double>(t);
+            if (!o.time || !(*o.time > 0) || !(*o.time < 1e8)) return bad("a positive number of seconds");
         } else if (a == "--iterations") {
-            std::uint64_t n = 0;
-            if (!parse_whole(t, n)) return bad("a whole number");
-            o.iterations = n;
+            o.iterations = parse_number<std::uint64_t>(t);
+            if (!o.iterations) return bad("a whole number");
         } else if (a == "--sequences") {
             o.sequences = std::string(t);
         } else if (a == "--sweep") {
@@ -169,9 +158,9 @@ Expected<Options, std::string> parse(Args args) {
             o.extend = parse_extend(t);
             if (!o.extend) return bad("whole or partial");
         } else if (a == "--jobs") {
-            unsigned n = 0;
-            if (!parse_whole(t, n) || n < 1) return bad("a whole number >= 1");
-            o.jobs = n;
+            const auto n = parse_number<unsigned>(t);
+            if (!n || *n < 1) return bad("a whole number >= 1");
+            o.jobs = *n;
         } else if (a == "--shard") {
             auto s = parse_shard(t);
             if (!s) return fail(s.error());

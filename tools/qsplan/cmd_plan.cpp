@@ -5,7 +5,6 @@
 // result as JSON (whole or not at all). Exit 0 solved, 1 not solved within the limits, 2 bad
 // input, 130 interrupted (SIGINT/SIGTERM; no output file then).
 #include <atomic>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -16,6 +15,7 @@
 
 #include "dsl/frontend.hpp"
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/cli_args.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/certified_checker.hpp"
 #include "engine/collision/fcl_checker.hpp"
@@ -30,22 +30,12 @@ namespace qs::cli {
 
 namespace {
 
-int usage_error(const std::string& message) {
-    std::fprintf(stderr, "qsplan: %s\n", message.c_str());
-    std::fputs("usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N]\n"
-               "                      [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]\n"
-               "                      [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...\n",
-               stderr);
-    return 2;
-}
+constexpr const char* kUsage =
+    "usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N]\n"
+    "                      [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]\n"
+    "                      [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...\n";
 
-template <class T>
-std::optional<T> parse_number(std::string_view s) {
-    T v{};
-    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || p != s.data() + s.size()) return std::nullopt;
-    return v;
-}
+int usage_error(const std::string& message) { return cmdline::usage_error("qsplan", message, kUsage); }
 
 struct PlanArgs {
     std::string file, out, sequence, checker = "native";
@@ -58,15 +48,13 @@ struct PlanArgs {
 };
 
 Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string_view arg = args[i];
-        const auto value = [&]() -> std::optional<std::string_view> {
-            if (i + 1 >= args.size()) return std::nullopt;
-            return args[++i];
-        };
+    using cmdline::parse_number;
+    cmdline::Reader in(args);
+    while (!in.done()) {
+        const std::string_view arg = in.next();
         if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
             arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--set") {
-            const auto v = value();
+            const auto v = in.value();
             if (!v) return fail(std::string(arg) + " needs a value");
             if (arg == "--out") {
                 a.out = std::string(*v);
@@ -98,7 +86,7 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
             }
         } else if (arg == "--no-simplify") {
             a.no_simplify = true;
-        } else if (!arg.empty() && arg[0] == '-') {
+        } else if (cmdline::is_option(arg)) {
             return fail("unknown option '" + std::string(arg) + "'");
         } else if (a.file.empty()) {
             a.file = std::string(arg);

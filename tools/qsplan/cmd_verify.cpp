@@ -6,7 +6,6 @@
 // the command line gives its own. `--resolution R` checks at R x the extent instead (a much finer
 // step, to look between the states the planner checked). Exit 0 valid, 1 invalid (the first bad segment is reported),
 // 2 bad input (unreadable or malformed file, wrong dimension, out of bounds).
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -22,6 +21,7 @@
 #include "engine/planner/motion.hpp"
 #include "engine/core/space.hpp"
 #include "tools/qsplan/commands.hpp"
+#include "tools/common/cli_args.hpp"
 #include "tools/common/path_json.hpp"
 
 namespace qs::cli {
@@ -29,9 +29,7 @@ namespace qs::cli {
 namespace {
 
 int usage_error(const std::string& message) {
-    std::fprintf(stderr, "qsplan verify: %s\nusage: qsplan verify FILE.qs PATH.json [--resolution R] [--set NAME=VALUE]...\n",
-                 message.c_str());
-    return 2;
+    return cmdline::usage_error("qsplan verify", message, "usage: qsplan verify FILE.qs PATH.json [--resolution R] [--set NAME=VALUE]...\n");
 }
 
 std::string config_text(const double* q, std::size_t n) {
@@ -97,23 +95,27 @@ int verify(Args args) {
     std::vector<Override> overrides;
     bool cli_overrides = false;
     double resolution = 0;  // 0: the problem's fine resolution
-    for (std::size_t i = 0; i < args.size(); ++i) {
-        if (args[i] == "--resolution") {
-            if (i + 1 >= args.size()) return usage_error("--resolution needs a number");
-            const std::string_view v = args[++i];
-            const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), resolution);
-            if (ec != std::errc() || end != v.data() + v.size() || !(resolution > 0) || !std::isfinite(resolution))
-                return usage_error("--resolution " + std::string(v) + ": expected a positive number (a fraction of the extent)");
-        } else if (args[i] == "--set") {
-            if (i + 1 >= args.size()) return usage_error("--set needs NAME=VALUE");
-            auto o = parse_override(args[++i]);
-            if (!o) return usage_error("--set " + std::string(args[i]) + ": " + o.error());
+    cmdline::Reader in(args);
+    while (!in.done()) {
+        const std::string_view a = in.next();
+        if (a == "--resolution") {
+            const auto v = in.value();
+            if (!v) return usage_error("--resolution needs a number");
+            const auto r = cmdline::parse_number<double>(*v);
+            if (!r || !(*r > 0) || !std::isfinite(*r))
+                return usage_error("--resolution " + std::string(*v) + ": expected a positive number (a fraction of the extent)");
+            resolution = *r;
+        } else if (a == "--set") {
+            const auto v = in.value();
+            if (!v) return usage_error("--set needs NAME=VALUE");
+            auto o = parse_override(*v);
+            if (!o) return usage_error("--set " + std::string(*v) + ": " + o.error());
             overrides.push_back(*o);
             cli_overrides = true;
-        } else if (!args[i].empty() && args[i][0] == '-') {
-            return usage_error("unknown option '" + std::string(args[i]) + "'");
+        } else if (cmdline::is_option(a)) {
+            return usage_error("unknown option '" + std::string(a) + "'");
         } else {
-            files.emplace_back(args[i]);
+            files.emplace_back(a);
         }
     }
     if (files.size() != 2) return usage_error("expected FILE.qs and PATH.json");
