@@ -361,6 +361,181 @@ int merge(const Options& o) {
     return 0;
 }
 
+// A phase's failure: the whole text for stderr (the command then exits with 2).
+using Failure = std::string;
+Unexpected<Failure> said(const std::string& what) { return fail("qsplan bench: " + what + "\n"); }
+
+// Every sweep point compiled up front: a bad value fails before any run starts, and a swept
+// constant that changes the quotients (a links count) gets its own enumeration.
+Expected<std::vector<BenchPoint>, Failure> compile_points(const Options& o) {
+    std::vector<BenchPoint> points;
+    for (Assignment& a : assignments(o.sweeps)) {
+        CompileOptions co;
+        co.overrides = o.sets;
+        co.overrides.insert(co.overrides.end(), a.values.begin(), a.values.end());
+        auto model = compile_file(o.file, co);
+        if (!model) return fail((a.label.empty() ? "" : "qsplan bench: with " + a.label + ":\n") + render(model.error()));
+        for (const Override& v : co.overrides) {
+            const bool known = std::any_of(model->constants.begin(), model->constants.end(),
+                                           [&](const Constant& c) { return c.name == v.name; });
+            if (!known) return said(o.file + " has no top-level `let " + v.name + "`");
+        }
+        auto seqs = select_sequences(*model, o.sequences);
+        if (!seqs) return said((a.label.empty() ? "" : a.label + ": ") + seqs.error());
+        if (seqs->empty()) return said("no sequence to run");
+        BenchPoint p;
+        p.settings = model->problem.settings;
+        if (o.time) p.settings.time_limit = *o.time;
+        if (o.iterations) p.settings.iteration_limit = *o.iterations;
+        if (o.no_simplify) p.settings.simplify = false;
+        if (o.fiber_base) p.settings.fiber_base = *o.fiber_base;
+        if (o.extend) p.settings.extend = *o.extend;
+        if (o.vs_ompl && p.settings.extend != Extend::Whole) {
+            // OMPL's RRT and QRRT keep nothing of a blocked step: the two sides would plan differently.
+            return said("--vs-ompl compares like with like, and OMPL keeps only whole steps; " + o.file +
+                        " asks for `extend partial`: add --extend whole");
+        }
+        {
+            NativeChecker checker(*model);
+            const std::size_t full = model->levels.size() - 1;
+            for (const char* what : {"start", "goal"}) {
+                const auto& q = what[0] == 's' ? model->problem.start : model->problem.goal;
+                if (const auto c = checker.find_contact(full, q.data()))
+                    return fail(endpoint_collision(*model, what, *c, a.label.empty() ? "" : "with " + a.label));
+            }
+        }
+        p.assignment = std::move(a);
+        p.model = std::move(*model);
+        p.sequences = std::move(*seqs);
+        points.push_back(std::move(p));
+    }
+    return points;
+}
+
+// The bench's runs (`all`, over every shard) and this shard's (`mine`).
+struct RunPlan {
+    std::vector<RunSpec> all, mine;
+};
+
+Expected<RunPlan, Failure> plan_runs(const Options& o, const std::vector<BenchPoint>& points, std::uint32_t runs,
+                                     std::uint64_t base_seed, const ExecOptions& eo) {
+    if (o.vs_ompl && access(eo.ompl_bin.c_str(), X_OK) != 0)
+        return said("--vs-ompl needs qsplan_ompl, not found at " + eo.ompl_bin + " (--ompl-bin PATH)");
+    RunPlan plan;
+    plan.all = build_runs(points, runs, base_seed, o.vs_ompl ? o.ompl_planner : std::string());
+    if (o.vs_ompl) {
+        std::size_t ompl_runs = 0;
+        for (const RunSpec& s : plan.all) ompl_runs += s.tool == Tool::Ompl;
+        if (ompl_runs == 0)
+            return said("--vs-ompl: OMPL's " + o.ompl_planner + " runs only the trivial sequence, and none is selected");
+    }
+    for (const RunSpec& s : plan.all)
+        if (o.shard.contains(s.index)) plan.mine.push_back(s);
+    return plan;
+}
+
+// The output directory made, and with --resume what its log already holds (after checking that
+// it is this bench's); without, a refusal to overwrite a log unless --force.
+Expected<LogContents, Failure> open_output(const Options& o, const json& cfg, const std::string& cfg_path,
+                                           const std::string& log_path) {
+    std::error_code ec;
+    fs::create_directories(o.out + "/tmp", ec);
+    if (ec) return said("cannot create " + o.out + ": " + ec.message());
+    LogContents previous;
+    if (o.resume && fs::exists(cfg_path)) {
+        auto old = read_config(cfg_path);
+        if (!old) return said(old.error());
+        if ((*old)["identity"] != cfg["identity"] || (*old)["shard"] != cfg["shard"]) {
+            const std::string diff =
+                (*old)["shard"] != cfg["shard"] ? std::string("shard") : differences((*old)["identity"], cfg["identity"]);
+            return said("--resume: " + o.out + " holds a different bench (differs in: " + diff +
+                        "); give the same options or a new --out");
+        }
+    }
+    if (o.resume) {
+        auto contents = read_log(log_path);
+        if (!contents) return said(contents.error());
+        previous = std::move(*contents);
+        for (const auto& w : previous.warnings) std::fprintf(stderr, "qsplan bench: warning: %s\n", w.c_str());
+    } else if (!o.force && fs::exists(log_path) && fs::file_size(log_path, ec) > 0) {
+        return said(log_path + " already holds runs: --resume to continue that bench, --force to start over");
+    }
+    return previous;
+}
+
+// Which runs are done (the log's, matched against this shard's plan by identity and seed, into
+// `records`) and which are still to run.
+Expected<std::vector<RunSpec>, Failure> runs_to_do(const std::vector<BenchPoint>& points, const std::vector<RunSpec>& mine,
+                                                  LogContents& previous, const std::string& log_path,
+                                                  std::vector<RunRecord>& records) {
+    std::map<std::string, const RunSpec*> by_key;
+    for (const RunSpec& s : mine)
+        by_key[run_key(points[s.assignment].assignment.label, s.tool, points[s.assignment].sequences[s.sequence].name, s.run)] = &s;
+    std::set<std::uint64_t> done;
+    for (RunRecord& r : previous.runs) {
+        const auto it = by_key.find(r.key());
+        if (it == by_key.end() || it->second->index != r.index || it->second->seed != r.seed)
+            return said("--resume: " + log_path + " has a run (" + r.key() + ") that this bench does not plan");
+        if (!done.insert(r.index).second) continue;  // a duplicate line: the run counts once
+        records.push_back(std::move(r));
+    }
+    std::vector<RunSpec> todo;
+    for (const RunSpec& s : mine)
+        if (!done.count(s.index)) todo.push_back(s);
+    return todo;
+}
+
+// The runs of `todo` on the pool, each appended to the log as it finishes (and to `records`).
+// Returns the command's status when the bench cannot go on to its summary (a write failed, or
+// a signal stopped it early), else nullopt.
+std::optional<int> execute_runs(const Options& o, const std::vector<BenchPoint>& points, const ExecOptions& eo,
+                                const std::vector<RunSpec>& mine, const std::vector<RunSpec>& todo, LogWriter& writer,
+                                const std::string& log_path, std::vector<RunRecord>& records, std::size_t& finished_runs) {
+    // SIGINT/SIGTERM: no new run starts, running plans stop within an iteration and are not
+    // logged; a second signal exits at once (every finished run is already on disk).
+    const std::atomic<bool>& stop = install_interrupt_handlers();
+
+    const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+    Executor exec(points, eo, jobs, stop);
+    std::optional<ProgressBar> bar;
+    if (o.progress && isatty(2) && !todo.empty()) bar.emplace(mine.size(), mine.size() - todo.size());
+    std::string write_error;
+    std::size_t failed_runs = 0;
+    const Finished finished = [&](RunRecord&& r) {
+        if (auto ok = writer.append(r); !ok) {
+            write_error = ok.error();
+            return false;
+        }
+        if (!r.error.empty() && failed_runs++ == 0)
+            std::fprintf(stderr, "%sqsplan bench: warning: run %llu (%s %s) could not be carried out: %s\n", bar ? "\n" : "",
+                         static_cast<unsigned long long>(r.index), r.tool.c_str(), r.sequence.c_str(), r.error.c_str());
+        records.push_back(std::move(r));
+        return true;
+    };
+    const auto progress = [&](std::size_t n) {
+        if (bar) bar->update(n);
+    };
+    const PoolResult pool = run_pool(todo, jobs, std::ref(exec), finished, stop, progress);
+    if (bar) bar->finish();
+    std::error_code ec;
+    fs::remove(o.out + "/tmp", ec);
+    finished_runs = pool.finished;
+
+    if (!write_error.empty()) {
+        std::fprintf(stderr, "qsplan bench: %s\n", write_error.c_str());
+        return 2;
+    }
+    if (pool.stopped && records.size() < mine.size()) {
+        std::fprintf(stderr, "qsplan bench: interrupted; %zu of %zu runs are in %s, --resume continues\n", records.size(), mine.size(),
+                     log_path.c_str());
+        return kInterruptedStatus;
+    }
+    if (failed_runs)
+        std::fprintf(stderr, "qsplan bench: warning: %zu runs could not be carried out (logged with an \"error\", left out of the statistics)\n",
+                     failed_runs);
+    return std::nullopt;
+}
+
 }  // namespace
 
 int bench(Args args) {
@@ -376,66 +551,14 @@ int bench(Args args) {
     }
     Options o = std::move(*parsed);
     if (o.merge) return merge(o);
+    const auto failed = [](const Failure& text) {
+        std::fputs(text.c_str(), stderr);
+        return 2;
+    };
 
-    // Compile every sweep point up front: a bad value fails before any run starts, and a swept
-    // constant that changes the quotients (a links count) gets its own enumeration.
-    std::vector<BenchPoint> points;
-    for (Assignment& a : assignments(o.sweeps)) {
-        CompileOptions co;
-        co.overrides = o.sets;
-        co.overrides.insert(co.overrides.end(), a.values.begin(), a.values.end());
-        auto model = compile_file(o.file, co);
-        if (!model) {
-            if (!a.label.empty()) std::fprintf(stderr, "qsplan bench: with %s:\n", a.label.c_str());
-            std::fputs(render(model.error()).c_str(), stderr);
-            return 2;
-        }
-        for (const Override& v : co.overrides) {
-            const bool known = std::any_of(model->constants.begin(), model->constants.end(),
-                                           [&](const Constant& c) { return c.name == v.name; });
-            if (!known) {
-                std::fprintf(stderr, "qsplan bench: %s has no top-level `let %s`\n", o.file.c_str(), v.name.c_str());
-                return 2;
-            }
-        }
-        auto seqs = select_sequences(*model, o.sequences);
-        if (!seqs) {
-            std::fprintf(stderr, "qsplan bench: %s%s\n", a.label.empty() ? "" : (a.label + ": ").c_str(), seqs.error().c_str());
-            return 2;
-        }
-        if (seqs->empty()) {
-            std::fprintf(stderr, "qsplan bench: no sequence to run\n");
-            return 2;
-        }
-        BenchPoint p;
-        p.settings = model->problem.settings;
-        if (o.time) p.settings.time_limit = *o.time;
-        if (o.iterations) p.settings.iteration_limit = *o.iterations;
-        if (o.no_simplify) p.settings.simplify = false;
-        if (o.fiber_base) p.settings.fiber_base = *o.fiber_base;
-        if (o.extend) p.settings.extend = *o.extend;
-        if (o.vs_ompl && p.settings.extend != Extend::Whole) {
-            // OMPL's RRT and QRRT keep nothing of a blocked step: the two sides would plan differently.
-            std::fprintf(stderr, "qsplan bench: --vs-ompl compares like with like, and OMPL keeps only whole steps; "
-                                 "%s asks for `extend partial`: add --extend whole\n", o.file.c_str());
-            return 2;
-        }
-        {
-            NativeChecker checker(*model);
-            const std::size_t full = model->levels.size() - 1;
-            for (const char* what : {"start", "goal"}) {
-                const auto& q = what[0] == 's' ? model->problem.start : model->problem.goal;
-                if (const auto c = checker.find_contact(full, q.data())) {
-                    std::fputs(endpoint_collision(*model, what, *c, a.label.empty() ? "" : "with " + a.label).c_str(), stderr);
-                    return 2;
-                }
-            }
-        }
-        p.assignment = std::move(a);
-        p.model = std::move(*model);
-        p.sequences = std::move(*seqs);
-        points.push_back(std::move(p));
-    }
+    auto compiled = compile_points(o);
+    if (!compiled) return failed(compiled.error());
+    const std::vector<BenchPoint>& points = *compiled;
     const std::uint64_t base_seed = o.seed.value_or(points.front().model.problem.settings.seed);
     const std::uint32_t runs = o.runs.value_or(10);
 
@@ -445,149 +568,37 @@ int bench(Args args) {
     eo.sets = o.sets;
     eo.ompl_planner = o.ompl_planner;
     eo.ompl_bin = o.ompl_bin.empty() ? default_ompl_bin() : o.ompl_bin;
-    if (o.vs_ompl && access(eo.ompl_bin.c_str(), X_OK) != 0) {
-        std::fprintf(stderr, "qsplan bench: --vs-ompl needs qsplan_ompl, not found at %s (--ompl-bin PATH)\n", eo.ompl_bin.c_str());
-        return 2;
-    }
-    const std::vector<RunSpec> all = build_runs(points, runs, base_seed, o.vs_ompl ? o.ompl_planner : std::string());
-    if (o.vs_ompl) {
-        std::size_t ompl_runs = 0;
-        for (const RunSpec& s : all) ompl_runs += s.tool == Tool::Ompl;
-        if (ompl_runs == 0) {
-            std::fprintf(stderr, "qsplan bench: --vs-ompl: OMPL's %s runs only the trivial sequence, and none is selected\n",
-                         o.ompl_planner.c_str());
-            return 2;
-        }
-    }
-    std::vector<RunSpec> mine;
-    for (const RunSpec& s : all)
-        if (o.shard.contains(s.index)) mine.push_back(s);
+    const auto plan = plan_runs(o, points, runs, base_seed, eo);
+    if (!plan) return failed(plan.error());
 
-    const json id = identity(o, all.size(), base_seed);
+    const json id = identity(o, plan->all.size(), base_seed);
     if (o.out.empty()) o.out = "out/bench-" + fs::path(o.file).stem().string();
-    std::error_code ec;
-    fs::create_directories(o.out + "/tmp", ec);
-    if (ec) {
-        std::fprintf(stderr, "qsplan bench: cannot create %s: %s\n", o.out.c_str(), ec.message().c_str());
-        return 2;
-    }
     eo.scratch_dir = o.out + "/tmp";
     const std::string log_path = o.out + "/runs.jsonl";
     const std::string cfg_path = o.out + "/config.json";
     const json cfg = {{"identity", id}, {"shard", o.shard.text()}};
-
-    LogContents previous;
-    if (o.resume && fs::exists(cfg_path)) {
-        auto old = read_config(cfg_path);
-        if (!old) {
-            std::fprintf(stderr, "qsplan bench: %s\n", old.error().c_str());
-            return 2;
-        }
-        if ((*old)["identity"] != id || (*old)["shard"] != cfg["shard"]) {
-            const std::string diff = (*old)["shard"] != cfg["shard"] ? std::string("shard") : differences((*old)["identity"], id);
-            std::fprintf(stderr, "qsplan bench: --resume: %s holds a different bench (differs in: %s); give the same options or a new --out\n",
-                         o.out.c_str(), diff.c_str());
-            return 2;
-        }
-    }
-    if (o.resume) {
-        auto contents = read_log(log_path);
-        if (!contents) {
-            std::fprintf(stderr, "qsplan bench: %s\n", contents.error().c_str());
-            return 2;
-        }
-        previous = std::move(*contents);
-        for (const auto& w : previous.warnings) std::fprintf(stderr, "qsplan bench: warning: %s\n", w.c_str());
-    } else if (!o.force && fs::exists(log_path) && fs::file_size(log_path, ec) > 0) {
-        std::fprintf(stderr, "qsplan bench: %s already holds runs: --resume to continue that bench, --force to start over\n",
-                     log_path.c_str());
-        return 2;
-    }
-
-    // Which runs are done: the log's, matched against this bench's plan by identity and seed.
-    std::map<std::string, const RunSpec*> by_key;
-    for (const RunSpec& s : mine)
-        by_key[run_key(points[s.assignment].assignment.label, s.tool, points[s.assignment].sequences[s.sequence].name, s.run)] = &s;
-    std::set<std::uint64_t> done;
+    auto previous = open_output(o, cfg, cfg_path, log_path);
+    if (!previous) return failed(previous.error());
     std::vector<RunRecord> records;
-    for (RunRecord& r : previous.runs) {
-        const auto it = by_key.find(r.key());
-        if (it == by_key.end() || it->second->index != r.index || it->second->seed != r.seed) {
-            std::fprintf(stderr, "qsplan bench: --resume: %s has a run (%s) that this bench does not plan\n", log_path.c_str(),
-                         r.key().c_str());
-            return 2;
-        }
-        if (!done.insert(r.index).second) continue;  // a duplicate line: the run counts once
-        records.push_back(std::move(r));
-    }
-    std::vector<RunSpec> todo;
-    for (const RunSpec& s : mine)
-        if (!done.count(s.index)) todo.push_back(s);
+    const auto todo = runs_to_do(points, plan->mine, *previous, log_path, records);
+    if (!todo) return failed(todo.error());
 
-    if (auto ok = write_file_atomically(cfg_path, cfg.dump(2) + "\n"); !ok) {
-        std::fprintf(stderr, "qsplan bench: %s\n", ok.error().c_str());
-        return 2;
-    }
-    auto writer = LogWriter::open(log_path, previous.valid_bytes, !o.resume);
-    if (!writer) {
-        std::fprintf(stderr, "qsplan bench: %s\n", writer.error().c_str());
-        return 2;
-    }
+    if (auto ok = write_file_atomically(cfg_path, cfg.dump(2) + "\n"); !ok) return failed("qsplan bench: " + ok.error() + "\n");
+    auto writer = LogWriter::open(log_path, previous->valid_bytes, !o.resume);
+    if (!writer) return failed("qsplan bench: " + writer.error() + "\n");
+    std::size_t finished_runs = 0;
+    if (const auto status = execute_runs(o, points, eo, plan->mine, *todo, *writer, log_path, records, finished_runs)) return *status;
 
-    // SIGINT/SIGTERM: no new run starts, running plans stop within an iteration and are not
-    // logged; a second signal exits at once (every finished run is already on disk).
-    const std::atomic<bool>& stop = install_interrupt_handlers();
-
-    const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
-    Executor exec(points, eo, jobs, stop);
-    std::optional<ProgressBar> bar;
-    if (o.progress && isatty(2) && !todo.empty()) bar.emplace(mine.size(), mine.size() - todo.size());
-    std::string write_error;
-    std::size_t failed_runs = 0;
-    const Finished finished = [&](RunRecord&& r) {
-        if (auto ok = writer->append(r); !ok) {
-            write_error = ok.error();
-            return false;
-        }
-        if (!r.error.empty() && failed_runs++ == 0)
-            std::fprintf(stderr, "%sqsplan bench: warning: run %llu (%s %s) could not be carried out: %s\n", bar ? "\n" : "",
-                         static_cast<unsigned long long>(r.index), r.tool.c_str(), r.sequence.c_str(), r.error.c_str());
-        records.push_back(std::move(r));
-        return true;
-    };
-    const auto progress = [&](std::size_t n) {
-        if (bar) bar->update(n);
-    };
-    const PoolResult pool = run_pool(todo, jobs, std::ref(exec), finished, stop, progress);
-    if (bar) bar->finish();
-    fs::remove(o.out + "/tmp", ec);
-
-    if (!write_error.empty()) {
-        std::fprintf(stderr, "qsplan bench: %s\n", write_error.c_str());
-        return 2;
-    }
-    if (pool.stopped && records.size() < mine.size()) {
-        std::fprintf(stderr, "qsplan bench: interrupted; %zu of %zu runs are in %s, --resume continues\n", records.size(), mine.size(),
-                     log_path.c_str());
-        return kInterruptedStatus;
-    }
-
-    if (failed_runs)
-        std::fprintf(stderr, "qsplan bench: warning: %zu runs could not be carried out (logged with an \"error\", left out of the statistics)\n",
-                     failed_runs);
     OutputMeta meta;
     meta.stem = fs::path(o.file).stem().string();
     for (const Sweep& s : o.sweeps) meta.sweep_names.push_back(s.name);
-    meta.runs_expected = mine.size();
+    meta.runs_expected = plan->mine.size();
     meta.base_seed = base_seed;
     meta.runs_per_sequence = runs;
     meta.setup = setup_text(id, o.file);
     auto written = write_outputs(o.out, records, meta);
-    if (!written) {
-        std::fprintf(stderr, "qsplan bench: %s\n", written.error().c_str());
-        return 2;
-    }
-    std::printf("%zu runs (%zu new) in %s; summary: %s/summary.md\n", records.size(), pool.finished, log_path.c_str(), o.out.c_str());
+    if (!written) return failed("qsplan bench: " + written.error() + "\n");
+    std::printf("%zu runs (%zu new) in %s; summary: %s/summary.md\n", records.size(), finished_runs, log_path.c_str(), o.out.c_str());
     return 0;
 }
 
