@@ -102,6 +102,14 @@ template <CollisionChecker Checker>
     return plan_qrrt(model, sequence, settings, checker, checker, stop);
 }
 
+// plan_qrrt, then on_tree(level, view) once per level of the sequence, smallest first: `level`
+// its index in Model::levels, `view` its final tree (Tree::view; valid during the call only; empty
+// for a level the run never reached). Reading the trees changes nothing: the plan is plan_qrrt's.
+template <CollisionChecker Checker, CollisionChecker FineChecker, class OnTree>
+[[nodiscard]] PlanResult plan_qrrt_trees(const Model& model, const Sequence& sequence, const Settings& settings,
+                                         Checker& checker, FineChecker& fine, const std::atomic<bool>* stop,
+                                         OnTree&& on_tree);
+
 // ---- implementation ----
 
 namespace detail {
@@ -217,6 +225,12 @@ public:
         r.collision_checks = checks_so_far() - checks0;
         r.time_s = std::chrono::duration<double>(clock::now() - t0).count();
         return r;
+    }
+
+    // Each level's index in Model::levels and a view of its tree, smallest level first.
+    template <class OnTree>
+    void for_each_tree(OnTree&& on_tree) const {
+        for (const auto& L : levels_) on_tree(L->setup.level, L->tree.view());
     }
 
 private:
@@ -380,6 +394,15 @@ PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Setting
                      FineChecker& fine, const std::atomic<bool>* stop) {
     detail::Qrrt<Checker, FineChecker> q(model, sequence, settings, checker, fine, stop);
     return q.run();
+}
+
+template <CollisionChecker Checker, CollisionChecker FineChecker, class OnTree>
+PlanResult plan_qrrt_trees(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
+                           FineChecker& fine, const std::atomic<bool>* stop, OnTree&& on_tree) {
+    detail::Qrrt<Checker, FineChecker> q(model, sequence, settings, checker, fine, stop);
+    PlanResult r = q.run();
+    q.for_each_tree(on_tree);
+    return r;
 }
 
 }  // namespace qs

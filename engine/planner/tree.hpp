@@ -4,11 +4,27 @@
 // always has a larger id than its parent, which makes subtree invalidation one forward pass.
 #include <cassert>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace qs {
 
 inline constexpr std::uint32_t kNoParent = 0xffffffffU;
+
+// Read-only spans over a tree's own buffers (no copy), for readers outside the planner such as
+// `qsplan --trees`; valid until the tree next changes. Node n's configuration is
+// configs[n * stride, (n + 1) * stride); parents[n] < n, kNoParent for the root; dead[n] != 0 when
+// its subtree was invalidated (a dead node's descendants are all dead, so the live nodes are
+// closed under parents).
+struct TreeView {
+    std::uint16_t stride = 0;
+    std::span<const double> configs;
+    std::span<const std::uint32_t> parents;
+    std::span<const std::uint8_t> dead;
+
+    [[nodiscard]] std::size_t size() const { return parents.size(); }
+    [[nodiscard]] const double* config(std::size_t n) const { return configs.data() + n * stride; }
+};
 
 class Tree {
 public:
@@ -45,6 +61,7 @@ public:
     [[nodiscard]] std::uint16_t stride() const { return stride_; }
     // The flat configuration buffer, for the nearest-neighbour index.
     [[nodiscard]] const std::vector<double>& configs() const { return q_; }
+    [[nodiscard]] TreeView view() const { return {stride_, q_, parent_, dead_}; }
 
     // Marks `id` and all its descendants dead, calling on_kill(node) for each node newly marked.
     // Returns how many nodes died.
