@@ -40,9 +40,15 @@ qs_test(test_fiber SOURCES test_fiber.cpp LIBS qs_engine qs_test_support LABEL u
 qs_test(test_motion SOURCES test_motion.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
 qs_test(test_path SOURCES test_path.cpp LIBS qs_engine qs_test_support LABEL unit)
 qs_test(test_qrrt SOURCES test_qrrt.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
-qs_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
+# Running the qsplan binary from the command-line tests (cli).
+add_library(qs_cli_run STATIC support/cli_run.cpp)
+target_include_directories(qs_cli_run PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qs_cli_run PUBLIC nlohmann_json::nlohmann_json)
+qs_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS qs_cli_run LABEL cli)
 add_dependencies(test_plan_cli qsplan)
 target_compile_definitions(test_plan_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")
+# The trees file (qsplan --trees): sampling and the format.
+qs_test(test_trees SOURCES test_trees.cpp LIBS qs_tool_common qs_test_support LABEL unit)
 
 if(QSPLAN_WITH_OMPL)  # else configured without OMPL on purpose (-DQSPLAN_WITH_OMPL=OFF)
   qs_test(test_ompl_bridge SOURCES test_ompl_bridge.cpp

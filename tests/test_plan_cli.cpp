@@ -17,47 +17,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/cli_run.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path& scratch() {
-    static const fs::path dir = [] {
-        fs::path d = fs::temp_directory_path() / ("qsplan-cli-" + std::to_string(::getpid()));
-        fs::create_directories(d);
-        return d;
-    }();
-    return dir;
-}
-
-struct Run {
-    int status = -1;
-    std::string out;  // stdout and stderr
-};
-
-Run run(const std::string& args) {
-    const fs::path log = scratch() / "log.txt";
-    const std::string cmd = std::string(QS_QSPLAN) + " " + args + " > " + log.string() + " 2>&1";
-    Run r;
-    const int raw = std::system(cmd.c_str());
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    std::ifstream in(log);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.out = ss.str();
-    return r;
-}
-
-std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = scratch() / name;
-    std::ofstream(p) << text;
-    return p.string();
-}
-
-nlohmann::json read_json(const std::string& path) {
-    std::ifstream in(path);
-    return nlohmann::json::parse(in);
-}
+// The binary under test, through the shared runner (tests/support/cli_run.hpp).
+using qs::test::Run;
+Run run(const std::string& args) { return qs::test::run(QS_QSPLAN, args); }
+fs::path scratch() { return qs::test::scratch(); }
+using qs::test::read_json;
+using qs::test::write;
 
 // A 4-link arm that must fold under a box; `bx` moves a second box onto the start for tests.
 const char* kArm = R"(

@@ -1,29 +1,15 @@
 #include "tools/common/path_json.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "tools/common/json_file.hpp"
+
 namespace qs::cli {
 
-namespace {
-
-Expected<nlohmann::json, std::string> read_json(const std::string& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return fail(file + ": cannot read the file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    nlohmann::json doc = nlohmann::json::parse(buffer.str(), nullptr, /*allow_exceptions=*/false);
-    if (doc.is_discarded()) return fail(file + ": not valid JSON");
-    return doc;
-}
-
-}  // namespace
-
 Expected<std::vector<double>, std::string> load_path_json(const std::string& file, const Model& model) {
-    auto read = read_json(file);
+    auto read = read_json_file(file);
     if (!read) return fail(read.error());
     const nlohmann::json& doc = *read;
     if (!doc.is_object() || !doc.contains("path") || !doc["path"].is_array())
@@ -46,7 +32,7 @@ Expected<std::vector<double>, std::string> load_path_json(const std::string& fil
 }
 
 Expected<std::vector<std::uint16_t>, std::string> load_sequence_json(const std::string& file, const Model& model) {
-    auto read = read_json(file);
+    auto read = read_json_file(file);
     if (!read) return fail(read.error());
     const nlohmann::json& doc = *read;
     const nlohmann::json* names = nullptr;

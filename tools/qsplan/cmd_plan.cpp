@@ -1,8 +1,9 @@
-// qsplan FILE.qs [--out PATH.json] [--seed N] [--time S] [--iterations N] [--sequence NAME]
-//                [--checker native|fcl] [--fiber-base vertex|edge]
+// qsplan FILE.qs [--out PATH.json] [--trees TREES.json [--trees-max N]] [--seed N] [--time S]
+//                [--iterations N] [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]
 //                [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...
 // Compiles the file, checks start and goal, plans with QRRT, prints a summary and writes the
-// result as JSON (whole or not at all). Exit 0 solved, 1 not solved within the limits, 2 bad
+// result as JSON (whole or not at all), and with --trees each level's tree (tools/common/trees_json.hpp),
+// solved or not: an unsolved run's trees show where it got stuck. Exit 0 solved, 1 not solved within the limits, 2 bad
 // input, 130 interrupted (SIGINT/SIGTERM; no output file then).
 #include <atomic>
 #include <charconv>
@@ -16,6 +17,8 @@
 
 #include "dsl/frontend.hpp"
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/tree_sample.hpp"
+#include "tools/common/trees_json.hpp"
 #include "engine/collision/collision.hpp"
 #include "engine/collision/certified_checker.hpp"
 #include "engine/collision/fcl_checker.hpp"
@@ -32,7 +35,8 @@ namespace {
 
 int usage_error(const std::string& message) {
     std::fprintf(stderr, "qsplan: %s\n", message.c_str());
-    std::fputs("usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N]\n"
+    std::fputs("usage: qsplan FILE.qs [--out PATH.json] [--trees TREES.json [--trees-max N]] [--seed N]\n"
+               "                      [--time SECONDS] [--iterations N]\n"
                "                      [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]\n"
                "                      [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...\n",
                stderr);
@@ -47,9 +51,13 @@ std::optional<T> parse_number(std::string_view s) {
     return v;
 }
 
+// Beyond a million nodes per level a trees file runs to tens of megabytes, more than a browser
+// draws smoothly; a bound that still lets a user write a whole large tree.
+constexpr std::uint64_t kMaxTreesMax = 1000000;
+
 struct PlanArgs {
-    std::string file, out, sequence, checker = "native";
-    std::optional<std::uint64_t> seed, iterations;
+    std::string file, out, trees, sequence, checker = "native";
+    std::optional<std::uint64_t> seed, iterations, trees_max;
     std::optional<double> time;
     std::optional<FiberBase> fiber_base;
     std::optional<Extend> extend;
@@ -65,11 +73,19 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
             return args[++i];
         };
         if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
-            arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--set") {
+            arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--set" || arg == "--trees" ||
+            arg == "--trees-max") {
             const auto v = value();
             if (!v) return fail(std::string(arg) + " needs a value");
             if (arg == "--out") {
                 a.out = std::string(*v);
+            } else if (arg == "--trees") {
+                a.trees = std::string(*v);
+            } else if (arg == "--trees-max") {
+                a.trees_max = parse_number<std::uint64_t>(*v);
+                if (!a.trees_max || *a.trees_max == 0 || *a.trees_max > kMaxTreesMax)
+                    return fail("--trees-max takes a whole number of nodes per level from 1 to " +
+                                std::to_string(kMaxTreesMax) + ", not '" + std::string(*v) + "'");
             } else if (arg == "--seed") {
                 a.seed = parse_number<std::uint64_t>(*v);
                 if (!a.seed) return fail("--seed takes a non-negative integer, not '" + std::string(*v) + "'");
@@ -107,6 +123,7 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
         }
     }
     if (a.file.empty()) return fail(std::string("no input file"));
+    if (a.trees_max && a.trees.empty()) return fail(std::string("--trees-max goes with --trees FILE.json"));
     return {};
 }
 
@@ -266,10 +283,21 @@ int plan(Args args) {
 
     // Native planning re-checks its paths with FCL's verdicts, certified natively where it can
     // (engine/collision/certified_checker.hpp); --checker fcl uses FCL for everything.
+    // With --trees, each level's tree is drawn (sampled, at its points in the world) before the
+    // planner frees it.
+    std::vector<TreeDrawing> trees;
+    const std::size_t trees_max = a.trees_max ? static_cast<std::size_t>(*a.trees_max) : kDefaultTreeNodes;
+    const auto keep_tree = [&](std::uint16_t level, const TreeView& view) {
+        trees.push_back(draw_tree(model, level, view, trees_max));
+    };
+    const auto run = [&](auto& checker, auto& fine) {
+        if (a.trees.empty()) return plan_qrrt(model, *seq, st, checker, fine, &g_stop);
+        return plan_qrrt_trees(model, *seq, st, checker, fine, &g_stop, keep_tree);
+    };
     const PlanResult r = [&] {
-        if (a.checker == "fcl") return plan_qrrt(model, *seq, st, fcl, fcl, &g_stop);
+        if (a.checker == "fcl") return run(fcl, fcl);
         CertifiedChecker fine(model, fcl);
-        return plan_qrrt(model, *seq, st, native, fine, &g_stop);
+        return run(native, fine);
     }();
     if (r.stop == StopReason::Interrupted || g_stop.load()) {
         std::fprintf(stderr, "qsplan: interrupted after %.3f s, %llu iterations; no output written\n", r.time_s,
@@ -279,6 +307,13 @@ int plan(Args args) {
     print_summary(model, *seq, st, r);
     if (!a.out.empty() && !g_stop.load()) {
         auto written = write_file_atomically(a.out, result_json(model, *seq, st, a, r));
+        if (!written) {
+            std::fprintf(stderr, "qsplan: %s\n", written.error().c_str());
+            return 2;
+        }
+    }
+    if (!a.trees.empty() && !g_stop.load()) {
+        auto written = write_file_atomically(a.trees, trees_json(model, a.file, trees_max, trees));
         if (!written) {
             std::fprintf(stderr, "qsplan: %s\n", written.error().c_str());
             return 2;

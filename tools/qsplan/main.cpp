@@ -10,12 +10,13 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N] [--sequence NAME]\n"
+    "usage: qsplan FILE.qs [--out PATH.json] [--trees TREES.json [--trees-max N]] [--seed N] [--time SECONDS]\n"
+    "                      [--iterations N] [--sequence NAME]\n"
     "                      [--checker native|fcl] [--fiber-base vertex|edge] [--extend whole|partial]\n"
     "                      [--no-simplify] [--set NAME=VALUE]\n"
     "       qsplan check FILE.qs [--set NAME=VALUE]\n"
     "       qsplan verify FILE.qs PATH.json\n"
-    "       qsplan render FILE.qs [--path PATH.json] -o SCENE.svg|SCENE.html\n"
+    "       qsplan render FILE.qs [--path PATH.json] [--trees TREES.json] -o SCENE.svg|SCENE.html\n"
     "       qsplan bench FILE.qs [options]   (qsplan bench --help)\n";
 
 }  // namespace
