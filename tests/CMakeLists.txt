@@ -47,8 +47,11 @@ target_link_libraries(qs_cli_run PUBLIC nlohmann_json::nlohmann_json)
 qs_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS qs_cli_run LABEL cli)
 add_dependencies(test_plan_cli qsplan)
 target_compile_definitions(test_plan_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")
-# The trees file (qsplan --trees): sampling and the format.
+# The trees file (qsplan --trees) and the pictures (qsplan render: SVG views, trees, bad files).
 qs_test(test_trees SOURCES test_trees.cpp LIBS qs_tool_common qs_test_support LABEL unit)
+qs_test(test_render_cli SOURCES test_render_cli.cpp LIBS qs_cli_run LABEL cli)
+add_dependencies(test_render_cli qsplan)
+target_compile_definitions(test_render_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")
 
 if(QSPLAN_WITH_OMPL)  # else configured without OMPL on purpose (-DQSPLAN_WITH_OMPL=OFF)
   qs_test(test_ompl_bridge SOURCES test_ompl_bridge.cpp

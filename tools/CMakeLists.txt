@@ -9,6 +9,8 @@ add_executable(qsplan
   qsplan/cmd_render.cpp
   qsplan/render_html.cpp
   qsplan/viewer_data.cpp
+  qsplan/render_svg.cpp
+  qsplan/content_box.cpp
   qsplan/cmd_bench.cpp
   qsplan/endpoints.cpp
   qsplan/interrupt.cpp

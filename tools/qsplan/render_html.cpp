@@ -49,14 +49,15 @@ std::string three_dir() {
 }
 
 Expected<std::string, std::string> render_html(const Model& model, const std::vector<double>& path,
-                                               std::span<const std::uint16_t> sequence) {
+                                               std::span<const std::uint16_t> sequence,
+                                               const std::vector<TreeDrawing>& trees) {
     const std::string dir = three_dir();
     auto three = read_library(dir + "/three.js");
     if (!three) return fail(three.error());
     auto orbit = read_library(dir + "/examples/js/controls/OrbitControls.js");
     if (!orbit) return fail(orbit.error());
 
-    const std::string data = script_safe(viewer_data(model, path, sequence).dump());
+    const std::string data = script_safe(viewer_data(model, path, sequence, trees).dump());
     std::string page(kViewerPage);
     replace(page, "<!--qs:title-->", model.robot_name + " - qsplan viewer");
     replace(page, "<!--qs:scripts-->",

@@ -9,6 +9,7 @@
 
 #include "engine/core/expected.hpp"
 #include "engine/core/model.hpp"
+#include "tools/common/trees_json.hpp"
 
 namespace qs::cli {
 
@@ -18,9 +19,11 @@ namespace qs::cli {
 [[nodiscard]] std::string three_dir();
 
 // The page for `model` with its path (full-space configurations back to back, or none) and the
-// levels of the sequence that planned it (indices into model.levels, smallest first). The error
-// names a missing or unusable three.js file and says which package provides it.
+// levels of the sequence that planned it (indices into model.levels, smallest first), and the
+// planner's trees (a trees file's, or none). The error names a missing or unusable three.js file
+// and says which package provides it.
 [[nodiscard]] Expected<std::string, std::string> render_html(const Model& model, const std::vector<double>& path,
-                                                             std::span<const std::uint16_t> sequence);
+                                                             std::span<const std::uint16_t> sequence,
+                                                             const std::vector<TreeDrawing>& trees);
 
 }  // namespace qs::cli

@@ -6,6 +6,7 @@
 #include "engine/planner/fiber.hpp"
 #include "engine/core/kinematics.hpp"
 #include "engine/core/space.hpp"
+#include "tools/qsplan/content_box.hpp"
 
 namespace qs::cli {
 
@@ -115,7 +116,8 @@ nlohmann::json level_data(const Model& m, const Level& level, const std::vector<
 
 }  // namespace
 
-nlohmann::json viewer_data(const Model& m, const std::vector<double>& path, std::span<const std::uint16_t> sequence) {
+nlohmann::json viewer_data(const Model& m, const std::vector<double>& path, std::span<const std::uint16_t> sequence,
+                           const std::vector<TreeDrawing>& trees) {
     const Level& full = m.full_level();
     nlohmann::json shapes = nlohmann::json::array();
     for (std::size_t b = 0; b < m.bodies.size(); ++b) {
@@ -131,6 +133,12 @@ nlohmann::json viewer_data(const Model& m, const std::vector<double>& path, std:
     nlohmann::json levels = nlohmann::json::array();
     for (std::uint16_t k : sequence)
         if (!m.levels[k].full) levels.push_back(level_data(m, m.levels[k], states));
+    nlohmann::json tree_data = nlohmann::json::array();
+    for (const TreeDrawing& t : trees)
+        tree_data.push_back({{"name", t.name}, {"space", space_name(m.levels[t.level])},
+                             {"full", m.levels[t.level].full}, {"nodes", t.nodes},
+                             {"positions", t.positions}, {"parents", t.parents}});
+    const Aabb frame = content_box(m, path);
     return {{"robot", m.robot_name},
             {"space", space_name(full)},
             {"world", m.world == WorldKind::Plane ? "plane" : "space"},
@@ -141,7 +149,9 @@ nlohmann::json viewer_data(const Model& m, const std::vector<double>& path, std:
             {"states", states.size() / full.stride},
             {"waypoints", waypoint},
             {"length", length},
-            {"levels", std::move(levels)}};
+            {"levels", std::move(levels)},
+            {"trees", std::move(tree_data)},
+            {"frame", {vec(frame.lo), vec(frame.hi)}}};
 }
 
 }  // namespace qs::cli

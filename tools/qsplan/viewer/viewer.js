@@ -6,6 +6,10 @@
 //   levels[k]          a quotient level of the path's sequence, same fields, at projected states
 //   states, waypoints  how many animation states; the state index of each path waypoint
 //   length[s]          metric distance from the start along the path at state s
+//   trees[k]           a level's search tree (a trees file, tools/common/trees_json.hpp): name, space,
+//                      full (the whole robot's), nodes, positions (x y z per kept node),
+//                      parents (-1 for the root)
+//   frame              [lo, hi], the content box the camera frames (tools/qsplan/content_box.hpp)
 // A pose is 12 numbers (x y z, then the rotation row by row); a pose list holds, per state, the
 // level's bodies in order. URL hash, read at load and on every change: #t=F shows the fraction F
 // in [0, 1] of the path, paused; #play=0 pauses, #play=1 plays.
@@ -104,12 +108,14 @@
     }
   }
 
-  const content = new THREE.Group();  // what "reset view" frames
+  const content = new THREE.Group();  // obstacles, ghosts and the trace
   scene.add(content);
+  const obstacles = new THREE.Group();  // what may hide the robot from the camera (resetView)
+  content.add(obstacles);
   for (const o of D.obstacles) {
     const h = placed(shapeObject(o, material(0x8c8c8c, 1)));
     place(h, o.pose, 0);
-    content.add(h);
+    obstacles.add(h);
   }
 
   // The world's bounds, a light wireframe (a rectangle at z = 0 in the plane).
@@ -146,42 +152,92 @@
   }
 
   // One toggle per quotient level of the path's sequence, its robot at the projected states.
-  const levelRobots = D.levels.map(function (level, k) {
-    const colors = [0xe08020, 0x9040c0, 0x20a0a0, 0xc04080, 0x808020];
-    const r = new Robot(level, colors[k % colors.length], 0.55);
-    r.group.visible = false;
+  const levelColors = [0xe08020, 0x9040c0, 0x20a0a0, 0xc04080, 0x808020];
+  function toggle(into, id, text, object) {
     const label = document.createElement('label');
     const box = document.createElement('input');
     box.type = 'checkbox';
-    box.addEventListener('change', function () { r.group.visible = box.checked; draw(); });
-    label.append(box, ' ' + level.name + ' (' + level.space + ')');
-    document.getElementById('qs-levels').append(label);
+    box.id = id;
+    box.checked = object.visible;
+    box.addEventListener('change', function () { object.visible = box.checked; draw(); });
+    label.append(box, ' ' + text);
+    document.getElementById(into).append(label);
+  }
+  const levelRobots = D.levels.map(function (level, k) {
+    const r = new Robot(level, levelColors[k % levelColors.length], 0.55);
+    r.group.visible = false;
+    toggle('qs-levels', 'qs-level-' + k, level.name + ' (' + level.space + ')', r.group);
     return r;
+  });
+
+  // The planner's trees as line segments, node to parent, one colour per level (the paper's
+  // figure 3): quotient levels' trees (first in a trees file) in their robots' colours, the full
+  // robot's in the next one, as the SVG draws them (render_svg.cpp).
+  // Shown at first; one toggle each.
+  const quotientTrees = D.trees.filter(function (t) { return !t.full; }).length;
+  D.trees.forEach(function (tree, k) {
+    const color = levelColors[(tree.full ? quotientTrees : k) % levelColors.length];
+    const p = tree.positions, edges = new Float32Array(6 * Math.max(0, tree.parents.length - 1));
+    let at = 0;
+    for (let i = 1; i < tree.parents.length; ++i) {
+      const j = tree.parents[i];
+      edges.set([p[3 * i], p[3 * i + 1], p[3 * i + 2], p[3 * j], p[3 * j + 1], p[3 * j + 2]], at);
+      at += 6;
+    }
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(edges, 3));
+    const lines = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: color, transparent: true, opacity: 0.7 }));
+    scene.add(lines);
+    toggle('qs-trees', 'qs-tree-' + k, 'tree ' + tree.name + ' (' + tree.parents.length + ' nodes)', lines);
   });
 
   document.getElementById('qs-title').textContent = D.robot + ': ' + D.space +
     (hasPath ? ', path of ' + D.waypoints.length + ' waypoints' : ', no path');
 
-  // Camera and orbit controls, framed on the content (obstacles, ghosts, every animated body).
+  // Camera and orbit controls, framed on the content box: the robot's swept bodies and the parts
+  // of obstacles near them, never the world's bounds (tools/qsplan/content_box.hpp says the rule).
   const camera = new THREE.PerspectiveCamera(40, view.clientWidth / view.clientHeight, 0.01, 1000);
   const controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.addEventListener('change', draw);
   function contentBox() {
-    const box = new THREE.Box3().setFromObject(content);
-    if (hasPath) {
-      box.union(new THREE.Box3().setFromObject(robot.group));
-      const p = full.poses;
-      for (let at = 0; at < p.length; at += 12) box.expandByPoint(new THREE.Vector3(p[at], p[at + 1], p[at + 2]));
-    }
-    if (box.isEmpty()) box.set(new THREE.Vector3().fromArray(D.bounds[0]), new THREE.Vector3().fromArray(D.bounds[1]));
-    return box;
+    return new THREE.Box3(new THREE.Vector3().fromArray(D.frame[0]), new THREE.Vector3().fromArray(D.frame[1]));
   }
+  // Spatial worlds: the camera looks from above (35 degrees) at the azimuth, among eight, from
+  // which obstacles hide the fewest of the robot's body origins along the path (at start and goal
+  // without one): a ray from the camera to each must not meet an obstacle first. Ties go to the
+  // first candidate (from -x, +y), so a scene with nothing in the way keeps one default view.
+  // Planar worlds: from straight above (a hair south, so that +y stays up on the screen).
+  function viewDirection(center, distance) {
+    if (planar) return new THREE.Vector3(0, -1e-3, 1);
+    const points = [], n = robot.count, p = hasPath ? full.poses : full.start.concat(full.goal);
+    const poses = p.length / (12 * n), every = Math.max(1, Math.floor(poses / 40));
+    for (let s = 0; s < poses; s += every)
+      for (let i = 0; i < n; ++i) points.push(new THREE.Vector3().fromArray(p, 12 * (s * n + i)));
+    scene.updateMatrixWorld(true);
+    const ray = new THREE.Raycaster(), eye = new THREE.Vector3(), towards = new THREE.Vector3();
+    let best = null, bestSeen = -1;
+    for (let k = 0; k < 8; ++k) {
+      const azimuth = Math.PI * (0.75 + k / 4), elevation = 35 * Math.PI / 180;
+      const dir = new THREE.Vector3(Math.cos(azimuth) * Math.cos(elevation), Math.sin(azimuth) * Math.cos(elevation),
+                                    Math.sin(elevation));
+      eye.copy(center).addScaledVector(dir, distance);
+      let seen = 0;
+      for (const q of points) {
+        const far = towards.copy(q).sub(eye).length();
+        ray.set(eye, towards.normalize());
+        ray.far = far;
+        if (!ray.intersectObject(obstacles, true).some(function (h) { return h.object.isMesh && h.distance < far - 1e-6; })) ++seen;
+      }
+      if (seen > bestSeen) { best = dir; bestSeen = seen; }
+    }
+    return best;
+  }
+  let direction = null;  // chosen once: "reset view" returns to it
   function resetView() {
     const sphere = contentBox().getBoundingSphere(new THREE.Sphere());
     const distance = 1.15 * sphere.radius / Math.sin((camera.fov * Math.PI / 180) / 2) + 1e-6;
-    // Planar worlds: from straight above (a hair south, so that +y stays up on the screen).
-    const dir = planar ? new THREE.Vector3(0, -1e-3, 1) : new THREE.Vector3(-1.2, 0.8, 1.1);
-    camera.position.copy(sphere.center).addScaledVector(dir.normalize(), distance);
+    if (!direction) direction = viewDirection(sphere.center, distance);
+    camera.position.copy(sphere.center).addScaledVector(direction, distance);
     camera.near = distance / 100;
     camera.far = distance * 100;
     camera.updateProjectionMatrix();
