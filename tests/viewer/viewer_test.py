@@ -6,7 +6,10 @@ DevTools protocol: cdp.py), which must show
   - no error: no uncaught exception, console.error or error log entry, and #qs-status `ok`,
   - a canvas that is not blank (enough pixels off the background colour in a screenshot),
   - an animation that advances (two screenshots a second apart differ),
-  - with #t=1, the last animation state, every body at its goal pose (#qs-status says so).
+  - with #t=1, the last animation state, every body at its goal pose (#qs-status says so),
+  - the planner's trees (`qsplan --trees`, `render --trees`): one toggle per level of the trees
+    file, and switching them off changes the picture while switching them on again restores it
+    pixel for pixel.
 Negative controls show each check can fail: a page with a broken script must report an error,
 a paused page (#play=0) must give identical screenshots, and a missing three.js must be exit 2
 with the output untouched.
@@ -28,14 +31,15 @@ import cdp  # noqa: E402
 import png  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-# robot file -> (seed, iteration cap), or None: rendered without a path (start and goal only).
+# robot file -> (seed, iteration cap), or (None, cap): not solvable within a capped run, rendered
+# without a path but with the trees of an unsolved run of that many iterations (where it got stuck).
 # Each cap is several times the iterations the seed needs in Release (kuka_iiwa 220,
 # planar_arm_8 3571, spatial_snake 9689, planar_snake 28737, narrow_passage 10429).
 ROBOTS = {
     "kuka_iiwa": (1, 20000),
     "spatial_snake": (1, 40000),
     "narrow_passage": (2, 60000),
-    "planar_arm": None,  # its default sequence is plain RRT on R^8: too slow for a capped run
+    "planar_arm": (None, 200000),  # its default sequence is plain RRT on R^8: it stays in the well
     "planar_arm_5": (1, 60000),
     "planar_arm_6": (1, 40000),
     "planar_arm_7": (1, 60000),
@@ -95,30 +99,54 @@ def run(cmd, **kw):
 
 
 def make_page(qsplan, work, robot):
-    qs, page = ROOT / "robots" / f"{robot}.qs", work / f"{robot}.html"
-    render = [qsplan, "render", qs, "-o", page]
-    if ROBOTS[robot] is not None:
-        seed, cap = ROBOTS[robot]
-        result = work / f"{robot}.json"
-        p = run([qsplan, qs, "--seed", seed, "--iterations", cap, "--out", result])
-        if p.returncode != 0:
-            raise AssertionError(f"{robot}: not planned within {cap} iterations (seed {seed}): {p.stdout[-300:]}")
+    """Plans the robot (capped) with its trees and renders its page; returns (page, tree levels)."""
+    qs, page, trees = ROOT / "robots" / f"{robot}.qs", work / f"{robot}.html", work / f"{robot}_trees.json"
+    seed, cap = ROBOTS[robot]
+    result = work / f"{robot}.json"
+    plan = [qsplan, qs, "--iterations", cap, "--trees", trees]
+    if seed is not None:
+        plan += ["--seed", seed, "--out", result]
+    p = run(plan)
+    if p.returncode != (0 if seed is not None else 1):
+        raise AssertionError(f"{robot}: planning exit {p.returncode} within {cap} iterations (seed {seed}): {p.stdout[-300:]}")
+    render = [qsplan, "render", qs, "--trees", trees, "-o", page]
+    if seed is not None:
         render[3:3] = ["--path", result]
     p = run(render)
     if p.returncode != 0:
         raise AssertionError(f"{robot}: render failed: {p.stderr}")
-    return page
+    return page, len(json.loads(trees.read_text())["levels"])
 
 
-def check_page(browser, robot, page):
+TREE_BOXES = "Array.from(document.querySelectorAll('#qs-trees input'))"
+
+
+def check_trees(browser, robot, url, levels):
+    """One toggle per tree; off changes the picture, on again restores it exactly."""
+    load(browser, url + "#t=0.5")  # paused: nothing moves between the screenshots
+    if browser.evaluate(TREE_BOXES + ".length") != levels:
+        raise AssertionError(f"{robot}: {browser.evaluate(TREE_BOXES + '.length')} tree toggles for {levels} levels")
+    shown = screenshot(browser)
+    browser.evaluate(TREE_BOXES + ".forEach(function (b) { b.click(); })")
+    hidden = screenshot(browser)
+    browser.evaluate(TREE_BOXES + ".forEach(function (b) { b.click(); })")
+    again = screenshot(browser)
+    off, back = changed_pixels(shown, hidden), changed_pixels(shown, again)
+    if off < 20 or back != 0:
+        raise AssertionError(f"{robot}: hiding the trees changed {off} pixels, showing them again left {back} changed")
+    return f"{levels} tree toggles, {off} pixels of trees"
+
+
+def check_page(browser, robot, page, levels):
     """Every check of one page; returns a line for the log or raises AssertionError."""
     url = page.as_uri()
+    trees = check_trees(browser, robot, url, levels)
     states = int(load(browser, url)["states"])
     first = screenshot(browser)
     drawn = drawn_fraction(first)
     if drawn < 0.02:
         raise AssertionError(f"{robot}: canvas nearly blank ({100 * drawn:.2f}% drawn)")
-    line = f"{robot}: {100 * drawn:.1f}% drawn"
+    line = f"{robot}: {100 * drawn:.1f}% drawn, {trees}"
     if states == 0:
         return line
     # The robot may pass behind an obstacle for a while: a few tries before it counts as still.
@@ -181,12 +209,12 @@ def main():
     work.mkdir(parents=True, exist_ok=True)
     robots = SANITIZED_ROBOTS if os.environ.get("QS_SANITIZED") == "1" else list(ROBOTS)
     failures = []
-    pages = {r: make_page(qsplan, work, r) for r in robots}
+    pages = {r: make_page(qsplan, work, r) for r in robots}  # robot -> (page, tree levels)
     print(f"viewer_test: planned and rendered {len(pages)} pages in {time.monotonic() - start:.1f} s")
     browser = cdp.Browser(work / "profile")
     try:
-        checks = [(r, lambda r=r, p=p: check_page(browser, r, p)) for r, p in pages.items()]
-        checks.append(("negative controls", lambda: negative_controls(qsplan, browser, work, pages["kuka_iiwa"])))
+        checks = [(r, lambda r=r, p=p: check_page(browser, r, *p)) for r, p in pages.items()]
+        checks.append(("negative controls", lambda: negative_controls(qsplan, browser, work, pages["kuka_iiwa"][0])))
         for name, check in checks:
             try:
                 print("  ok   " + check(), flush=True)
