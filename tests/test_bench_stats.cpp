@@ -6,7 +6,14 @@
 #include <random>
 #include <sstream>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
 #include "tools/bench/ompl_log.hpp"
+#include "tools/bench/outputs.hpp"
 #include "tools/bench/plots.hpp"
 #include "tools/bench/stats.hpp"
 
@@ -224,4 +231,56 @@ TEST_CASE("runs that could not be carried out are counted apart, not as failures
     CHECK(o->success_rate == 1.0);
     CHECK(o->time.max == 2.0);  // the failed runs do not count at the time limit
     CHECK(to_markdown(s).find("2 failed to run") != std::string::npos);
+}
+
+TEST_CASE("report.html: every sequence's row and every plot in one page, replaced whole") {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / ("qs-report-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const fs::path report = dir / "report.html", old = dir / "old-report.html";
+    std::ofstream(report) << "OLD";
+    fs::create_hard_link(report, old);  // an in-place write would show through this link
+    OutputMeta meta;
+    meta.stem = "tiny";
+    meta.sweep_names = {"alpha"};
+    meta.runs_expected = 16;
+    meta.runs_per_sequence = 4;
+    const auto written = write_outputs(dir.string(), sample(), meta);
+    REQUIRE_MESSAGE(written.has_value(), (written ? "" : written.error()));
+    const auto text = [](const fs::path& p) {
+        std::ifstream in(p);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const std::string page = text(report);
+    CHECK(text(old) == "OLD");  // replaced by a rename: the old file's contents untouched
+    CHECK(page.rfind("<!DOCTYPE html>", 0) == 0);
+    CHECK(page.find("</html>") != std::string::npos);
+    // One table row per sequence and sweep point, as in summary.md.
+    const Summary s = summarize(sample(), 16);
+    for (const GroupSummary& g : s.groups) {
+        CHECK(page.find("<h2>" + g.assignment + " (4 dof)</h2>") != std::string::npos);
+        for (const SequenceSummary& q : g.sequences) {
+            const std::string row = "<tr><td>qsplan</td><td>" + q.sequence + "</td>";
+            CHECK(page.find(row) != std::string::npos);
+        }
+    }
+    std::size_t rows = 0;
+    for (std::size_t at = page.find("<tr><td>"); at != std::string::npos; at = page.find("<tr><td>", at + 1)) ++rows;
+    CHECK(rows == 4);  // 2 sweep points x 2 sequences
+    // Every SVG written beside it, inlined whole.
+    std::size_t svgs = 0;
+    for (const std::string& f : *written) {
+        if (f.size() < 4 || f.compare(f.size() - 4, 4, ".svg") != 0) continue;
+        ++svgs;
+        CHECK(page.find(text(f)) != std::string::npos);
+    }
+    CHECK(svgs == 3);  // runtime_vs_dof, histogram, runtime_vs_alpha
+    // Nothing but the outputs (and the hard link) is left in the directory: no temporary file.
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    std::set<std::string> expected{"old-report.html"};
+    for (const std::string& f : *written) expected.insert(fs::path(f).filename().string());
+    CHECK(names == expected);
+    CHECK(expected.count("report.html") == 1);
+    fs::remove_all(dir);
 }

@@ -39,6 +39,7 @@ add_library(qs_bench STATIC
   bench/execute.cpp
   bench/plan.cpp
   bench/outputs.cpp
+  bench/report.cpp
 )
 # qs_tool_common: the bench writes its outputs whole and re-checks OMPL's paths as `qsplan verify` does.
 target_link_libraries(qs_bench PUBLIC qs_tool_common qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)

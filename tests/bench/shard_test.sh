@@ -20,7 +20,7 @@ ref=$(wc -l < "$work/ref/runs.jsonl")
 
 "$qsplan" bench --merge --out "$work/merged" "$work/shard1" "$work/shard2" "$work/shard3"
 python3 "$here/compare.py" "$work/ref" "$work/merged"
-for f in ompl_post_r=0.1.log ompl_post_r=0.15.log runtime_vs_dof.svg histogram.svg runtime_vs_post_r.svg summary.md; do
+for f in ompl_post_r=0.1.log ompl_post_r=0.15.log runtime_vs_dof.svg histogram.svg runtime_vs_post_r.svg summary.md report.html; do
   [[ -s "$work/merged/$f" ]] || { echo "merge wrote no $f"; exit 1; }
 done
 

@@ -6,6 +6,7 @@
 #include "tools/common/atomic_file.hpp"
 #include "tools/bench/ompl_log.hpp"
 #include "tools/bench/plots.hpp"
+#include "tools/bench/report.hpp"
 #include "tools/bench/stats.hpp"
 
 namespace qs::bench {
@@ -53,13 +54,17 @@ Expected<std::vector<std::string>, std::string> write_outputs(const std::string&
         for (const RunRecord& r : rs) m.total_time_s += r.time_s + r.simplify_time_s;
         if (auto ok = put(ompl_log_name(a), ompl_log(m, rs)); !ok) return fail(ok.error());
     }
-    if (auto ok = put("runtime_vs_dof.svg", plot_runtime_vs_dof(s, meta.stem + ": runtime against dof")); !ok) return fail(ok.error());
-    if (auto ok = put("histogram.svg", plot_histogram(s, meta.stem + ": sequences by runtime")); !ok) return fail(ok.error());
+    // The plots, each its own file and all of them again in report.html, written last.
+    std::vector<std::pair<std::string, std::string>> plots = {
+        {"runtime_vs_dof.svg", plot_runtime_vs_dof(s, meta.stem + ": runtime against dof")},
+        {"histogram.svg", plot_histogram(s, meta.stem + ": sequences by runtime")}};
     for (const std::string& name : meta.sweep_names) {
-        const std::string svg = plot_runtime_vs_sweep(s, name, meta.stem + ": runtime against " + name);
-        if (svg.empty()) continue;
-        if (auto ok = put("runtime_vs_" + name + ".svg", svg); !ok) return fail(ok.error());
+        std::string svg = plot_runtime_vs_sweep(s, name, meta.stem + ": runtime against " + name);
+        if (!svg.empty()) plots.emplace_back("runtime_vs_" + name + ".svg", std::move(svg));
     }
+    for (const auto& [name, svg] : plots)
+        if (auto ok = put(name, svg); !ok) return fail(ok.error());
+    if (auto ok = put("report.html", report_html(s, meta.stem + ": bench report", plots)); !ok) return fail(ok.error());
     return written;
 }
 

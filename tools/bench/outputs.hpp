@@ -1,7 +1,8 @@
 #pragma once
 // Everything a bench writes besides runs.jsonl, from the finished runs alone (so --merge writes
 // the same files an unsharded bench does): summary.json, summary.md, the OMPL benchmark log(s),
-// and the plots. Each file is written to a temporary file and renamed into place.
+// the plots, and report.html (tools/bench/report.hpp: the tables and plots in one page). Each file
+// is written to a temporary file and renamed into place.
 #include <cstdint>
 #include <string>
 #include <vector>

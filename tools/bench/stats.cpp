@@ -221,41 +221,80 @@ json to_json(const Summary& s) {
             {"groups", groups}};
 }
 
+std::string summary_preamble(const Summary& s) {
+    std::string t = std::to_string(s.runs) + " runs";
+    if (s.runs_expected) t += " of " + std::to_string(s.runs_expected);
+    return t + ". Times in seconds, path shortcutting excluded; an unsolved run counts at its time limit "
+               "in the time columns and separately in the success rate.";
+}
+
+std::string group_heading(const GroupSummary& g) {
+    return (g.assignment.empty() ? std::string("Results") : g.assignment) + " (" + std::to_string(g.dof) + " dof)";
+}
+
+Table sequence_table(const GroupSummary& g) {
+    Table t{{"tool", "sequence", "levels", "runs", "success", "mean", "median", "min", "max", "iterations (median)"},
+            {false, false, false, true, true, true, true, true, true, true},
+            {}};
+    for (const SequenceSummary& q : g.sequences) {
+        std::string levels;
+        for (const auto& l : q.levels) levels += (levels.empty() ? "" : " ") + l;
+        std::vector<std::string> row{q.tool + (q.tool == "ompl" ? " " + q.planner : ""), q.sequence, levels,
+                                     std::to_string(q.runs) + (q.errors ? " (" + std::to_string(q.errors) + " failed to run)" : "")};
+        if (q.runs == q.errors)
+            row.insert(row.end(), 6, "n/a");
+        else
+            row.insert(row.end(), {pct(q.success_rate), fmt(q.time.mean), fmt(q.time.median), fmt(q.time.min),
+                                   fmt(q.time.max), count(q.iterations.median)});
+        t.rows.push_back(std::move(row));
+    }
+    return t;
+}
+
+std::string paper_sentence(const GroupSummary& g) {
+    if (!g.paper.valid) return "";
+    const std::size_t sequences = std::accumulate(g.histogram.counts.begin(), g.histogram.counts.end(), std::size_t{0});
+    return "Over the " + std::to_string(sequences) + " sequences (mean time each): min " + fmt(g.paper.min) + " (" +
+           g.paper.min_sequence + "), max " + fmt(g.paper.max) + " (" + g.paper.max_sequence + "), mean " +
+           fmt(g.paper.mean) +
+           (g.paper.has_trivial ? ", trivial " + fmt(g.paper.trivial) + " (" + g.paper.trivial_sequence + ")."
+                                : ", no trivial sequence in the set.");
+}
+
+Table vs_ompl_table(const GroupSummary& g) {
+    Table t{{"sequence", "OMPL planner", "qsplan median", "OMPL median", "OMPL / qsplan", "qsplan success", "OMPL success"},
+            {false, false, true, true, true, true, true},
+            {}};
+    for (const VsOmpl& v : g.vs_ompl)
+        t.rows.push_back({v.sequence, v.ompl_planner, fmt(v.qsplan_median), fmt(v.ompl_median), fmt(v.median_ratio),
+                          pct(v.qsplan_success), pct(v.ompl_success)});
+    return t;
+}
+
+namespace {
+
+std::string markdown(const Table& t) {
+    std::string md = "|";
+    for (const auto& h : t.header) md += " " + h + " |";
+    md += "\n|";
+    for (const bool right : t.numeric) md += right ? "---:|" : "---|";
+    md += "\n";
+    for (const auto& row : t.rows) {
+        md += "|";
+        for (const auto& c : row) md += " " + c + " |";
+        md += "\n";
+    }
+    return md;
+}
+
+}  // namespace
+
 std::string to_markdown(const Summary& s) {
-    std::string md = "# Bench summary\n\n";
-    md += std::to_string(s.runs) + " runs";
-    if (s.runs_expected) md += " of " + std::to_string(s.runs_expected);
-    md += ". Times in seconds, path shortcutting excluded; an unsolved run counts at its time limit "
-          "in the time columns and separately in the success rate.\n";
+    std::string md = "# Bench summary\n\n" + summary_preamble(s) + "\n";
     for (const GroupSummary& g : s.groups) {
-        md += "\n## " + (g.assignment.empty() ? std::string("Results") : g.assignment) + " (" + std::to_string(g.dof) + " dof)\n\n";
-        md += "| tool | sequence | levels | runs | success | mean | median | min | max | iterations (median) |\n";
-        md += "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
-        for (const SequenceSummary& q : g.sequences) {
-            std::string levels;
-            for (const auto& l : q.levels) levels += (levels.empty() ? "" : " ") + l;
-            md += "| " + q.tool + (q.tool == "ompl" ? " " + q.planner : "") + " | " + q.sequence + " | " + levels + " | " +
-                  std::to_string(q.runs) + (q.errors ? " (" + std::to_string(q.errors) + " failed to run)" : "") + " | ";
-            if (q.runs == q.errors)
-                md += "n/a | n/a | n/a | n/a | n/a | n/a |\n";
-            else
-                md += pct(q.success_rate) + " | " + fmt(q.time.mean) + " | " + fmt(q.time.median) + " | " + fmt(q.time.min) +
-                      " | " + fmt(q.time.max) + " | " + count(q.iterations.median) + " |\n";
-        }
-        if (g.paper.valid) {
-            md += "\nOver the " + std::to_string(g.histogram.counts.empty() ? 0 : std::accumulate(g.histogram.counts.begin(), g.histogram.counts.end(), std::size_t{0})) +
-                  " sequences (mean time each): min " + fmt(g.paper.min) + " (" + g.paper.min_sequence + "), max " +
-                  fmt(g.paper.max) + " (" + g.paper.max_sequence + "), mean " + fmt(g.paper.mean);
-            md += g.paper.has_trivial ? ", trivial " + fmt(g.paper.trivial) + " (" + g.paper.trivial_sequence + ").\n"
-                                      : ", no trivial sequence in the set.\n";
-        }
-        if (!g.vs_ompl.empty()) {
-            md += "\n| sequence | OMPL planner | qsplan median | OMPL median | OMPL / qsplan | qsplan success | OMPL success |\n";
-            md += "|---|---|---:|---:|---:|---:|---:|\n";
-            for (const VsOmpl& v : g.vs_ompl)
-                md += "| " + v.sequence + " | " + v.ompl_planner + " | " + fmt(v.qsplan_median) + " | " + fmt(v.ompl_median) +
-                      " | " + fmt(v.median_ratio) + " | " + pct(v.qsplan_success) + " | " + pct(v.ompl_success) + " |\n";
-        }
+        md += "\n## " + group_heading(g) + "\n\n" + markdown(sequence_table(g));
+        if (g.paper.valid) md += "\n" + paper_sentence(g) + "\n";
+        if (!g.vs_ompl.empty()) md += "\n" + markdown(vs_ompl_table(g));
     }
     return md;
 }

@@ -80,6 +80,21 @@ struct Summary {
 [[nodiscard]] nlohmann::json to_json(const Summary& s);
 [[nodiscard]] std::string to_markdown(const Summary& s);
 
+// A group's tables as text cells, which summary.md and report.html lay out each their way.
+struct Table {
+    std::vector<std::string> header;
+    std::vector<bool> numeric;  // per column: right aligned
+    std::vector<std::vector<std::string>> rows;
+};
+// The header line of the summary ("N runs of M. Times in seconds ..."), a group's heading, its
+// per-sequence table, the sentence of the paper's statistics ("" without them) and the OMPL
+// comparison (no rows without --vs-ompl).
+[[nodiscard]] std::string summary_preamble(const Summary& s);
+[[nodiscard]] std::string group_heading(const GroupSummary& g);
+[[nodiscard]] Table sequence_table(const GroupSummary& g);
+[[nodiscard]] std::string paper_sentence(const GroupSummary& g);
+[[nodiscard]] Table vs_ompl_table(const GroupSummary& g);
+
 // The summary without what depends on measured times (time statistics, the paper's statistics,
 // histograms, OMPL ratios): what two benches of the same deterministic runs agree on bit for bit.
 [[nodiscard]] nlohmann::json deterministic_view(const nlohmann::json& summary);

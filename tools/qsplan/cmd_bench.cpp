@@ -598,7 +598,7 @@ int bench(Args args) {
         std::fprintf(stderr, "qsplan bench: %s\n", written.error().c_str());
         return 2;
     }
-    std::printf("%zu runs (%zu new) in %s; summary: %s/summary.md\n", records.size(), pool.finished, log_path.c_str(), o.out.c_str());
+    std::printf("%zu runs (%zu new) in %s; summary: %s/summary.md, %s/report.html\n", records.size(), pool.finished, log_path.c_str(), o.out.c_str(), o.out.c_str());
     return 0;
 }
 
