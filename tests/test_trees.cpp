@@ -95,14 +95,20 @@ TEST_CASE("a drawn tree is written and read back; a node sits at its last body o
     CHECK(d.positions[1] == doctest::Approx(bodies.back().pos.y).epsilon(1e-4));
 
     const std::string file = (std::filesystem::temp_directory_path() / ("qs-trees-" + std::to_string(::getpid()) + ".json")).string();
-    std::ofstream(file) << qs::cli::trees_json(arm, "arm.qs", 10, {d});
+    // A level the run never reached: no nodes, which reads back as none.
+    const qs::Tree never(arm.levels[0].stride, 1);
+    const qs::cli::TreeDrawing empty = qs::cli::draw_tree(arm, 0, never.view(), 10);
+    CHECK(empty.size() == 0);
+    std::ofstream(file) << qs::cli::trees_json(arm, "arm.qs", 10, {empty, d});
     auto back = qs::cli::load_trees_json(file, arm);
     std::filesystem::remove(file);
     REQUIRE_MESSAGE(back.has_value(), (back ? "" : back.error()));
-    REQUIRE(back->size() == 1);
-    CHECK((*back)[0].name == full.name);
-    CHECK((*back)[0].level == level);
-    CHECK((*back)[0].parents == d.parents);
-    CHECK((*back)[0].positions == d.positions);
-    CHECK((*back)[0].nodes == 40);
+    REQUIRE(back->size() == 2);
+    CHECK((*back)[0].size() == 0);
+    CHECK((*back)[0].level == 0);
+    CHECK((*back)[1].name == full.name);
+    CHECK((*back)[1].level == level);
+    CHECK((*back)[1].parents == d.parents);
+    CHECK((*back)[1].positions == d.positions);
+    CHECK((*back)[1].nodes == 40);
 }

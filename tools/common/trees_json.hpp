@@ -7,8 +7,8 @@
 //    "levels": [{"name": ..., "space": ..., "nodes": LIVE, "kept": K,
 //                "positions": [x0, y0, z0, x1, ...],   (3 K numbers, metres, world frame)
 //                "parents": [-1, p1, ...]}, ...]}      (K indices into this level's list)
-// Levels in the sequence's order, smallest first. parents[0] = -1 (the root, the level's
-// start) and 0 <= parents[i] < i otherwise. A level with more than N live nodes keeps a subset
+// Levels in the sequence's order, smallest first (one the run never reached has no nodes).
+// parents[0] = -1 (the root, the level's start) and 0 <= parents[i] < i otherwise. A level with more than N live nodes keeps a subset
 // closed under parents (tools/common/tree_sample.hpp); dead (invalidated) nodes are never written.
 #include <cstddef>
 #include <cstdint>
