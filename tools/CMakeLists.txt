@@ -10,6 +10,8 @@ add_executable(qsplan
   qsplan/cmd_render.cpp
   qsplan/render_html.cpp
   qsplan/viewer_data.cpp
+  qsplan/render_svg.cpp
+  qsplan/content_box.cpp
   qsplan/cmd_bench.cpp
   qsplan/endpoints.cpp
   qsplan/interrupt.cpp
@@ -38,6 +40,7 @@ add_library(qs_bench STATIC
   bench/execute.cpp
   bench/plan.cpp
   bench/outputs.cpp
+  bench/report.cpp
 )
 # qs_tool_common: the bench writes its outputs whole and re-checks OMPL's paths as `qsplan verify` does.
 target_link_libraries(qs_bench PUBLIC qs_tool_common qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)

@@ -598,7 +598,8 @@ int bench(Args args) {
     meta.setup = setup_text(id, o.file);
     auto written = write_outputs(o.out, records, meta);
     if (!written) return failed("qsplan bench: " + written.error() + "\n");
-    std::printf("%zu runs (%zu new) in %s; summary: %s/summary.md\n", records.size(), finished_runs, log_path.c_str(), o.out.c_str());
+    std::printf("%zu runs (%zu new) in %s; summary: %s/summary.md, %s/report.html\n", records.size(), finished_runs,
+                log_path.c_str(), o.out.c_str(), o.out.c_str());
     return 0;
 }
 
