@@ -1,5 +1,6 @@
 # The qsplan command, benchmarks, fuzz targets.
 add_subdirectory(common)
+add_subdirectory(scenes)
 
 add_executable(qsplan
   qsplan/main.cpp
@@ -9,6 +10,8 @@ add_executable(qsplan
   qsplan/cmd_render.cpp
   qsplan/render_html.cpp
   qsplan/viewer_data.cpp
+  qsplan/render_svg.cpp
+  qsplan/content_box.cpp
   qsplan/cmd_bench.cpp
   qsplan/endpoints.cpp
   qsplan/interrupt.cpp
@@ -37,17 +40,18 @@ add_library(qs_bench STATIC
   bench/execute.cpp
   bench/plan.cpp
   bench/outputs.cpp
+  bench/report.cpp
 )
 # qs_tool_common: the bench writes its outputs whole and re-checks OMPL's paths as `qsplan verify` does.
 target_link_libraries(qs_bench PUBLIC qs_tool_common qs_dsl qs_engine qs_fcl nlohmann_json::nlohmann_json)
 
 # Nearest-neighbour query benchmark (BENCHMARKS.md, "Nearest neighbours").
 add_executable(bench_nn bench_nn.cpp)
-target_link_libraries(bench_nn PRIVATE qs_nearest)
+target_link_libraries(bench_nn PRIVATE qs_nearest qs_tool_common)
 
 # Collision throughput, native vs FCL (BENCHMARKS.md, "Collision throughput").
 add_executable(bench_collision bench_collision.cpp)
-target_link_libraries(bench_collision PRIVATE qs_collision qs_fcl qs_dsl qs_test_support)
+target_link_libraries(bench_collision PRIVATE qs_collision qs_fcl qs_dsl qs_toy_models qs_tool_common)
 
 # Distance throughput, the native clearance query vs FCL's distance (BENCHMARKS.md, "Certified motion").
 add_executable(bench_distance bench_distance.cpp)
@@ -79,4 +83,4 @@ endif()
 # The .qs front end: fuzz target (tools/fuzz) and benchmark (BENCHMARKS.md, "Front end").
 add_subdirectory(fuzz)
 add_executable(bench_frontend bench_frontend.cpp)
-target_link_libraries(bench_frontend PRIVATE qs_dsl)
+target_link_libraries(bench_frontend PRIVATE qs_dsl qs_tool_common)
