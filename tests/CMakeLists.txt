@@ -40,6 +40,7 @@ qs_test(test_fiber SOURCES test_fiber.cpp LIBS qs_engine qs_test_support LABEL u
 qs_test(test_motion SOURCES test_motion.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
 qs_test(test_path SOURCES test_path.cpp LIBS qs_engine qs_test_support LABEL unit)
 qs_test(test_qrrt SOURCES test_qrrt.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
+qs_test(test_portfolio SOURCES test_portfolio.cpp LIBS qs_engine qs_fcl qs_test_support LABEL unit)
 qs_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_plan_cli qsplan)
 target_compile_definitions(test_plan_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")

@@ -63,15 +63,7 @@ void check_solution(const qs::Model& m, const qs::PlanResult& r) {
     CHECK(r.path_length >= qs::distance(metric, m.problem.start.data(), m.problem.goal.data()) - 1e-12);
 }
 
-// Four links around a box: the straight arm cannot swing from 0 to 1.4 rad, it must fold.
-qs::Model arm_with_wall() {
-    qs::Model m = qs::toy::planar_arm(4, 0.5, 0.03, 2.6, {1, 2});  // levels R1, R2, full
-    qs::toy::add_box(m, {1.2, 0.9, 0}, {0.5, 0.5, 1});
-    m.problem.start = {0, 0, 0, 0};
-    m.problem.goal = {1.4, 0, 0, 0};
-    m.problem.settings.time_limit = 30;
-    return m;
-}
+using qs::toy::arm_with_wall;  // four links that must fold around a box
 
 // A snake (disk base, three links) from x = -2 to x = 2 through a gap 0.4 wide in a wall.
 qs::Model snake_through_gap() {

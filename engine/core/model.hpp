@@ -115,11 +115,25 @@ enum class FiberBase : std::uint8_t { Vertex, Edge };
 // state (an "extend until collision" variant the paper does not use; opt-in).
 enum class Extend : std::uint8_t { Whole, Partial };
 
+// What a level's range or resolution fraction is a fraction of (engine/planner/qrrt.cpp,
+// setup_levels): its own extent (OMPL's per-space default) or the full space's extent, the same
+// absolute value on every level. The two agree on the full level, so `qsplan verify` is unaffected.
+enum class Scope : std::uint8_t { Level, Full };
+
+// Restarts (engine/planner/restart.hpp): Unset lets the caller choose (none for one sequence,
+// Luby for `sequence auto`); None never restarts; Luby restarts after luby(i) x unit iterations.
+enum class RestartKind : std::uint8_t { Unset, None, Luby };
+
 // Planner settings; every default is documented in docs/qs-language.md.
 struct Settings {
-    double range = 0;            // max step of Connect; 0: 0.2 x each level's extent
+    double range = 0;            // max step of Connect; 0: range_fraction x the extent range_scope names
     double goal_bias = 0.05;     // probability of sampling the goal
-    double resolution = 0.01;    // edge checking step, as a fraction of each level's extent
+    double resolution = 0.01;    // edge checking step, as a fraction of the extent resolution_scope names
+    double range_fraction = 0.2; // OMPL's SelfConfig: 0.2 x the extent
+    Scope range_scope = Scope::Level;
+    Scope resolution_scope = Scope::Level;
+    RestartKind restart = RestartKind::Unset;
+    std::uint64_t restart_unit = 0;     // iterations; Luby only
     double time_limit = 60;      // seconds
     std::uint64_t iteration_limit = 0;  // 0: unlimited
     std::uint64_t seed = 1;
@@ -145,6 +159,10 @@ struct Problem {
     std::vector<double> start, goal;  // full-space storage coordinates
     SourceLocation start_at, goal_at; // the `start` and `goal` statements
     std::vector<Sequence> sequences;  // at least one; the first is the default
+    // `sequence auto`: plan with the portfolio (engine/planner/portfolio.hpp) by default.
+    bool auto_sequence = false;
+    // The file names no sequence: `sequences` holds only the trivial one the checker added.
+    bool default_sequence = false;
     Settings settings;
 };
 

@@ -37,6 +37,7 @@ namespace detail {
 std::vector<LevelSetup> setup_levels(const Model& model, const Sequence& sequence, const Settings& settings) {
     assert(check_sequence(model, sequence).has_value());
     const Level& full = model.full_level();
+    const double full_extent = metric_for(full).extent;
     std::vector<LevelSetup> out;
     out.reserve(sequence.levels.size());
     for (const std::uint16_t index : sequence.levels) {
@@ -48,10 +49,13 @@ std::vector<LevelSetup> setup_levels(const Model& model, const Sequence& sequenc
         s.goal.resize(lv.stride);
         project(full, lv, model.problem.start.data(), s.start.data());
         project(full, lv, model.problem.goal.data(), s.goal.data());
-        // OMPL's SelfConfig: range 0 means 0.2 x the level's own extent.
-        s.range = settings.range > 0 ? settings.range : 0.2 * s.metric.extent;
-        s.step = edge_step(s.metric, settings.resolution);
-        s.fine_step = edge_step(s.metric, fine_resolution(settings.resolution));
+        // OMPL's SelfConfig: range 0 means 0.2 x the level's own extent. Scope::Full takes the
+        // full space's extent on every level instead (the same absolute range and step).
+        const double range_extent = settings.range_scope == Scope::Full ? full_extent : s.metric.extent;
+        const double step_extent = settings.resolution_scope == Scope::Full ? full_extent : s.metric.extent;
+        s.range = settings.range > 0 ? settings.range : settings.range_fraction * range_extent;
+        s.step = settings.resolution * step_extent;
+        s.fine_step = fine_resolution(settings.resolution) * step_extent;
         s.sweep = sweep_bound(model, lv);
         s.fine_move = fine_move(model);
         out.push_back(std::move(s));

@@ -390,4 +390,13 @@ std::vector<NamedModel> collision_scenes() {
     return r;
 }
 
+Model arm_with_wall() {
+    Model m = planar_arm(4, 0.5, 0.03, 2.6, {1, 2});
+    add_box(m, {1.2, 0.9, 0}, {0.5, 0.5, 1});
+    m.problem.start = {0, 0, 0, 0};
+    m.problem.goal = {1.4, 0, 0, 0};
+    m.problem.settings.time_limit = 30;
+    return m;
+}
+
 }  // namespace qs::toy

@@ -22,6 +22,10 @@ Model planar_snake(int links, double length, const std::vector<int>& keep);
 // between the z and y axes; levels R3, SE3, SE3 x R^k for k in `keep`, then the full robot.
 Model spatial_snake(int links, double length, const std::vector<int>& keep);
 
+// Four links of 0.5 around a box: the straight arm cannot swing from 0 to 1.4 rad, it must fold.
+// Levels R1, R2, full; time limit 30 s. The planner tests' standard problem.
+Model arm_with_wall();
+
 // A fixed-base 7-dof spatial arm with KUKA iiwa 14 dimensions and limits.
 Model spatial_arm7(const std::vector<int>& keep);
 

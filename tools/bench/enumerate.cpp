@@ -1,10 +1,8 @@
 #include "tools/bench/enumerate.hpp"
 
 #include <algorithm>
-#include <bit>
-#include <map>
 
-#include "engine/planner/qrrt.hpp"
+#include "engine/planner/sequences.hpp"
 
 namespace qs::bench {
 
@@ -36,43 +34,11 @@ std::vector<std::string> split_names(std::string_view text) {
 
 }  // namespace
 
-std::string paper_name(const Model& model, const std::vector<std::uint16_t>& levels) {
-    std::string name = "QRRT_(";
-    for (std::size_t i = 0; i < levels.size(); ++i) {
-        if (i) name += ',';
-        name += std::to_string(model.levels[levels[i]].dimension);
-    }
-    return name + ")";
-}
+std::string paper_name(const Model& model, const std::vector<std::uint16_t>& levels) { return qs::paper_name(model, levels); }
 
 std::vector<BenchSequence> all_sequences(const Model& model) {
-    const std::size_t J = model.levels.empty() ? 0 : model.levels.size() - 1;
-    if (model.levels.empty() || J > 20) return {};  // 2^20 sequences is past any bench
-    const auto full = static_cast<std::uint16_t>(J);
-    std::vector<std::vector<std::uint16_t>> subsets;
-    for (std::uint32_t mask = 0; mask < (1u << J); ++mask) {
-        std::vector<std::uint16_t> levels;
-        for (std::uint16_t l = 0; l < J; ++l)
-            if (mask & (1u << l)) levels.push_back(l);
-        levels.push_back(full);
-        if (!check_sequence(model, Sequence{"", levels})) continue;
-        subsets.push_back(std::move(levels));
-    }
-    std::stable_sort(subsets.begin(), subsets.end(), [](const auto& a, const auto& b) {
-        return a.size() != b.size() ? a.size() < b.size() : a < b;
-    });
-    std::map<std::string, int> uses;
-    for (const auto& s : subsets) ++uses[paper_name(model, s)];
     std::vector<BenchSequence> out;
-    for (auto& s : subsets) {
-        std::string name = paper_name(model, s);
-        if (uses[name] > 1) {
-            name += '[';
-            for (std::size_t i = 0; i < s.size(); ++i) name += (i ? "," : "") + model.levels[s[i]].name;
-            name += ']';
-        }
-        out.push_back(make(model, std::move(name), std::move(s)));
-    }
+    for (Sequence& s : enumerate_sequences(model)) out.push_back(make(model, std::move(s.name), std::move(s.levels)));
     return out;
 }
 
@@ -99,6 +65,16 @@ Expected<std::vector<BenchSequence>, std::string> select_sequences(const Model& 
                 if (s.name == name) return &s;
             return nullptr;
         };
+        if (name == "auto") {
+            BenchSequence a;
+            a.name = "auto";
+            a.candidates = auto_candidates(model);
+            for (const Sequence& c : a.candidates) a.level_names.push_back(c.name);
+            for (const auto& o : out)
+                if (o.name == a.name) return fail(std::string("--sequences: 'auto' is listed twice"));
+            out.push_back(std::move(a));
+            continue;
+        }
         const BenchSequence* s = pick(file);
         if (!s) s = pick(every);
         if (!s && name == "trivial") s = &every.front();
