@@ -88,7 +88,26 @@ void Checker::problem(const Deferred& d) {
     for (const Level& l : model_.levels) level_names.push_back(l.name);
     const std::vector<Kw> allowed = {Kw::Robot, Kw::Start, Kw::Goal, Kw::Sequence, Kw::Range, Kw::GoalBias,
                                      Kw::Resolution, Kw::Time, Kw::Iterations, Kw::Seed, Kw::Simplify,
-                                     Kw::FiberBase, Kw::Extend};
+                                     Kw::FiberBase, Kw::Extend, Kw::Restart};
+    NodeId restart_none = kNoNode;  // `restart none`, refused with `sequence auto`
+    // After a range or resolution value: `per level` (a fraction of each level's own extent) or
+    // `of full` (of the full space's extent, on every level). The words are ordinary names.
+    // False on an error; `scope` is left alone when neither follows.
+    const auto scope_words = [&](Cursor& p, const std::string& what, Scope& scope) {
+        if (p.peek_kind() != NodeKind::Name) return true;
+        const std::string_view first = t.text_of(p.peek());
+        if (first != "per" && first != "of") return true;
+        const NodeId fw = p.next();
+        const std::string_view want = first == "per" ? "level" : "full";
+        if (p.peek_kind() != NodeKind::Name || t.text_of(p.peek()) != want) {
+            error(p.done() ? item_span(p, fw) : t.span(p.peek()), "expected `" + std::string(want) + "` after `" + std::string(first) + "`",
+                  what + " is a fraction `per level` (of each level's own extent) or `of full` (of the full space's extent)");
+            return false;
+        }
+        p.next();
+        scope = first == "per" ? Scope::Level : Scope::Full;
+        return true;
+    };
     // A setting whose value is one of a few names, read by `parse`.
     const auto named_value = [&](Cursor& p, NodeId w, auto parse, auto& target, const std::string& message,
                                  const std::string& help) {
@@ -128,9 +147,25 @@ void Checker::problem(const Deferred& d) {
                 return have_goal;
             case Kw::Sequence: return sequence(p, w, level_names);
             case Kw::Range: {
+                const NodeId n = p.peek();
                 const auto v = positive(p, w, "the range", true);
-                if (v) s.range = *v;
-                return v.has_value();
+                if (!v) return false;
+                Scope scope = Scope::Level;
+                const bool fraction = p.peek_kind() == NodeKind::Name &&
+                                      (t.text_of(p.peek()) == "per" || t.text_of(p.peek()) == "of");
+                if (!scope_words(p, "the range", scope)) return false;
+                if (!fraction) {
+                    s.range = *v;  // absolute (0: the default fraction of each level's extent)
+                    return true;
+                }
+                if (*v <= 0 || *v > 1) {
+                    error(t.span(n), "a range fraction is above 0 and at most 1, found " + fmt(*v), "OMPL's default is 0.2");
+                    return false;
+                }
+                s.range = 0;
+                s.range_fraction = *v;
+                s.range_scope = scope;
+                return true;
             }
             case Kw::GoalBias: {
                 const NodeId n = p.peek();
@@ -153,7 +188,7 @@ void Checker::problem(const Deferred& d) {
                     return false;
                 }
                 s.resolution = *v;
-                return true;
+                return scope_words(p, "the resolution", s.resolution_scope);
             }
             case Kw::Time: {
                 const auto v = positive(p, w, "the time limit");
@@ -182,6 +217,25 @@ void Checker::problem(const Deferred& d) {
             case Kw::Extend:
                 return named_value(p, w, parse_extend, s.extend, "expected `whole` or `partial` after `extend`",
                                    "whole: keep a step only when all of it is free (the paper); partial: keep its free part");
+            case Kw::Restart: {
+                const std::string_view kind = p.peek_kind() == NodeKind::Name ? t.text_of(p.peek()) : std::string_view();
+                if (kind != "luby" && kind != "none") {
+                    error(p.done() ? item_span(p, w) : t.span(p.peek()), "expected `luby` or `none` after `restart`",
+                          "`restart luby 1000` restarts after 1000, 1000, 2000, 1000, 1000, 2000, 4000, ... iterations");
+                    return false;
+                }
+                const NodeId kw = p.next();
+                if (kind == "none") {
+                    s.restart = RestartKind::None;
+                    restart_none = kw;
+                    return true;
+                }
+                const auto v = integer(p, kw, "the restart unit (iterations)", 1, kMaxInteger);
+                if (!v) return false;
+                s.restart = RestartKind::Luby;
+                s.restart_unit = static_cast<std::uint64_t>(*v);
+                return true;
+            }
             default: {
                 const Kw v = p.peek_word();
                 if (v != Kw::On && v != Kw::Off) {
@@ -195,6 +249,9 @@ void Checker::problem(const Deferred& d) {
         }
     });
     if (!intact) return;
+    if (pr.auto_sequence && restart_none != kNoNode)
+        error(t.span(restart_none), "`sequence auto` interleaves its candidates by restarts; `restart none` leaves it none",
+              "remove `restart none` (auto then restarts on its default schedule), or write `restart luby UNIT`");
     if (have_start && have_goal && pr.start == pr.goal)
         error(goal_span, "the goal equals the start: there is nothing to plan");
     if (!have_start && std::find(seen.begin(), seen.end(), Kw::Start) == seen.end())
@@ -206,6 +263,7 @@ void Checker::problem(const Deferred& d) {
         q.levels = {static_cast<std::uint16_t>(model_.levels.size() - 1)};
         q.name = "QRRT_(" + std::to_string(model_.full_level().dimension) + ")";
         pr.sequences.push_back(std::move(q));
+        pr.default_sequence = true;
     }
 }
 
@@ -213,11 +271,27 @@ bool Checker::sequence(Cursor& c, NodeId word, const std::vector<std::string_vie
     const Tree& t = *c.t;
     Sequence q;
     const auto items = c.items;
+    // `sequence auto`: the portfolio (engine/planner/portfolio.hpp), unless a level is named so.
+    const bool auto_is_level = std::find(level_names.begin(), level_names.end(), "auto") != level_names.end();
+    if (!auto_is_level && c.i + 1 == items.size() && t.kind_of(items[c.i]) == NodeKind::Name && t.text_of(items[c.i]) == "auto") {
+        const NodeId n = c.next();
+        if (model_.problem.auto_sequence) {
+            error(t.span(n), "`sequence auto` is given twice in the problem");
+            return false;
+        }
+        model_.problem.auto_sequence = true;
+        return true;
+    }
     // `sequence NAME = L...` or `sequence L...`
     if (c.i + 1 < items.size() && t.kind_of(items[c.i + 1]) == NodeKind::Punct &&
         static_cast<Tok>(t.op_of(items[c.i + 1])) == Tok::Equals) {
+        const NodeId nn = c.peek();
         const auto nm = name(c, word, "a sequence name");
         if (!nm) return false;
+        if (*nm == "auto") {
+            error(t.span(nn), "`auto` names the sequence portfolio; a sequence cannot take that name", "choose another name");
+            return false;
+        }
         q.name = std::string(*nm);
         c.next();
     }
