@@ -17,7 +17,10 @@ struct BenchSequence {
     std::vector<std::uint16_t> levels;  // indices into Model::levels, smallest first, full last
     std::vector<std::string> level_names;
     std::vector<int> dims;
+    // "auto": the portfolio (engine/planner/portfolio.hpp) over `candidates`; levels stays empty.
+    std::vector<Sequence> candidates;
 
+    [[nodiscard]] bool portfolio() const { return !candidates.empty(); }
     [[nodiscard]] bool trivial() const { return levels.size() == 1; }
     [[nodiscard]] Sequence as_sequence() const { return {name, levels}; }
 };
@@ -35,7 +38,8 @@ struct BenchSequence {
 
 // `spec` is "all", "file" or a comma-separated list of the file's sequence names (a name of the
 // enumeration, such as QRRT_(2,4), or "trivial", is accepted too; commas inside parentheses
-// belong to the name). The error names what is unknown.
+// belong to the name). "auto" is the portfolio of auto_candidates (engine/planner/sequences.hpp),
+// run as one sequence. The error names what is unknown.
 [[nodiscard]] Expected<std::vector<BenchSequence>, std::string> select_sequences(const Model& model,
                                                                                  std::string_view spec);
 

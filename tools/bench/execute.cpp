@@ -19,6 +19,7 @@
 #include "engine/collision/certified_checker.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/planner/motion.hpp"
+#include "engine/planner/portfolio.hpp"
 #include "engine/planner/qrrt.hpp"
 #include "tools/common/path_json.hpp"
 
@@ -31,6 +32,9 @@ struct Executor::Worker {
     std::unique_ptr<NativeChecker> native;
     std::unique_ptr<FclChecker> fcl;
     std::unique_ptr<CertifiedChecker> fine;  // over *fcl
+    // A portfolio run's threads beyond the first (--threads): checkers of their own.
+    std::vector<std::unique_ptr<NativeChecker>> more_native;
+    std::vector<std::unique_ptr<FclChecker>> more_fcl;
 };
 
 // Succeeds when the path in the result file `file` joins start and goal collision-free at the fine
@@ -59,7 +63,7 @@ Expected<void, std::string> verify_path(const Model& model, const std::string& f
 }
 
 std::string ompl_levels(const BenchSequence& seq, const std::string& planner) {
-    if (planner != "qrrt" && !seq.trivial()) return "";
+    if (seq.portfolio() || (planner != "qrrt" && !seq.trivial())) return "";
     std::string names;
     for (const std::string& n : seq.level_names) names += (names.empty() ? "" : ",") + n;
     return names;
@@ -105,13 +109,44 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
         w.fcl = std::make_unique<FclChecker>(p.model);
         // (Not with --checker fcl, which re-checks with FCL itself.)
         w.fine = options_.fcl_planning ? nullptr : std::make_unique<CertifiedChecker>(p.model, *w.fcl);
+        w.more_native.clear();
+        w.more_fcl.clear();
+        for (unsigned t = 1; t < options_.threads; ++t) {
+            w.more_native.push_back(std::make_unique<NativeChecker>(p.model));
+            w.more_fcl.push_back(std::make_unique<FclChecker>(p.model));
+        }
         w.point = static_cast<int>(spec.assignment);
     }
     Settings settings = p.settings;
     settings.seed = spec.seed;
-    const Sequence seq = p.sequences[spec.sequence].as_sequence();
-    const PlanResult res = options_.fcl_planning ? plan_qrrt(p.model, seq, settings, *w.fcl, *w.fcl, &stop_)
-                                                 : plan_qrrt(p.model, seq, settings, *w.native, *w.fine, &stop_);
+    const BenchSequence& bs = p.sequences[spec.sequence];
+    const PlanJob job = [&](unsigned t, const Sequence& seq, const Settings& s, const std::atomic<bool>* stop) {
+        NativeChecker& native = t == 0 ? *w.native : *w.more_native[t - 1];
+        FclChecker& fcl = t == 0 ? *w.fcl : *w.more_fcl[t - 1];
+        if (options_.fcl_planning) return plan_qrrt(p.model, seq, s, fcl, fcl, stop);
+        if (t == 0) return plan_qrrt(p.model, seq, s, native, *w.fine, stop);
+        CertifiedChecker fine(p.model, fcl);
+        return plan_qrrt(p.model, seq, s, native, fine, stop);
+    };
+    // `auto`, restarts or threads go through the portfolio; a plain run stays one QRRT run.
+    const bool restarts = settings.restart == RestartKind::Luby;
+    std::string solved_by;
+    std::uint64_t restart = 0;
+    PlanResult res;
+    if (bs.portfolio() || restarts || options_.threads > 1) {
+        if (bs.portfolio() && settings.restart == RestartKind::Unset) {
+            settings.restart = RestartKind::Luby;
+            settings.restart_unit = kAutoRestartUnit;
+        }
+        const std::vector<Sequence> one = {bs.as_sequence()};
+        const std::vector<Sequence>& cands = bs.portfolio() ? bs.candidates : one;
+        PortfolioResult pr = plan_portfolio(cands, settings, options_.threads, job, &stop_);
+        solved_by = cands[pr.candidate].name;
+        restart = pr.restart;
+        res = std::move(pr.plan);
+    } else {
+        res = job(0, bs.as_sequence(), settings, &stop_);
+    }
     if (res.stop == StopReason::Interrupted) return std::nullopt;
     RunRecord r = start_record(p, spec, options_.ompl_planner);
     r.solved = res.solved;
@@ -126,6 +161,10 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
     for (const LevelReport& l : res.levels) r.nodes.push_back(l.nodes);
     r.path_length = res.solved ? res.path_length : 0.0;
     r.waypoints = res.solved ? res.waypoints() : 0;
+    if (res.solved && !solved_by.empty()) {
+        r.solved_by = solved_by;
+        r.restart = restart;
+    }
     return r;
 }
 

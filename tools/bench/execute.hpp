@@ -32,6 +32,7 @@ struct ExecOptions {
     std::string ompl_bin;               // qsplan_ompl
     std::string ompl_planner = "qrrt";  // qrrt | rrt | rrtconnect
     std::string scratch_dir;            // where qsplan_ompl writes its result files
+    unsigned threads = 1;               // --threads: a portfolio run's threads (engine/planner/portfolio.hpp)
 };
 
 // qsplan_ompl's `--levels` for `seq` (its level names, comma-separated), or "" when the planner

@@ -43,6 +43,10 @@ json to_json(const RunRecord& r) {
               {"waypoints", r.waypoints}};
     if (!r.error.empty()) j["error"] = r.error;
     if (!r.path_fault.empty()) j["path_fault"] = r.path_fault;
+    if (!r.solved_by.empty()) {
+        j["solved_by"] = r.solved_by;
+        j["restart"] = r.restart;
+    }
     return j;
 }
 
@@ -79,6 +83,8 @@ Expected<RunRecord, std::string> record_from_json(const json& j) {
         r.waypoints = j.value("waypoints", std::uint64_t{0});
         r.error = j.value("error", std::string());
         r.path_fault = j.value("path_fault", std::string());
+        r.solved_by = j.value("solved_by", std::string());
+        r.restart = j.value("restart", std::uint64_t{0});
     } catch (const json::exception& e) {
         return fail(std::string("a run lacks a field or has a wrong type: ") + e.what());
     }

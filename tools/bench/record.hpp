@@ -53,6 +53,8 @@ struct RunRecord {
     std::uint64_t waypoints = 0;
     std::string error;              // non-empty: the run could not be carried out
     std::string path_fault;         // an OMPL path that `qsplan verify` rejects: where it fails
+    std::string solved_by;          // portfolio runs that solved: the candidate that did
+    std::uint64_t restart = 0;      // and its restart index
 
     [[nodiscard]] std::string key() const;
 };

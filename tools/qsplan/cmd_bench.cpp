@@ -50,13 +50,17 @@ constexpr const char* kUsage =
     "  --time S              time limit per run in seconds (default: the file's)\n"
     "  --iterations N        iteration limit per run (default: the file's; 0 none)\n"
     "  --sequences SPEC      all (default: all 2^J subsets of the projections), file (the file's own),\n"
-    "                        or NAME,NAME,... of the file's sequences\n"
+    "                        or NAME,NAME,... of the file's sequences; `auto` is the portfolio\n"
     "  --sweep NAME=V1,V2,...|NAME=START:STOP:STEP   sweep a `let` constant (repeatable: product)\n"
     "  --set NAME=VALUE      override a `let` constant for every run\n"
     "  --checker native|fcl  the planning checker (default native; FCL always re-checks paths)\n"
     "  --fiber-base vertex|edge   where QRRT takes a fiber's base on the level below (default: the file's)\n"
     "  --extend whole|partial     what Connect keeps of a blocked step (default: the file's; OMPL: whole)\n"
     "  --no-simplify         do not shortcut paths\n"
+    "  --restart none|luby:UNIT   restart every run on the Luby schedule (UNIT iterations)\n"
+    "  --threads N           threads of one portfolio run (`auto`, restarts; default 1)\n"
+    "  --range-scope level|full   Connect's default range: 0.2 x each level's extent, or the full space's\n"
+    "  --resolution-scope level|full   the checking step: resolution x each level's extent, or the full's\n"
     "  --jobs N              parallel runs (default: all cores)\n"
     "  --shard I/N           run only the runs whose index % N == I-1 (1-based I)\n"
     "  --out DIR             output directory (default out/bench-<file stem>)\n"
@@ -79,6 +83,9 @@ struct Options {
     bool fcl = false;
     std::optional<FiberBase> fiber_base;
     std::optional<Extend> extend;
+    std::optional<RestartSpec> restart;
+    std::optional<Scope> range_scope, resolution_scope;
+    unsigned threads = 1;
     bool no_simplify = false;
     unsigned jobs = 0;
     Shard shard;
@@ -168,6 +175,17 @@ Expected<Options, std::string> parse(Args args) {
         } else if (a == "--extend") {
             o.extend = parse_extend(t);
             if (!o.extend) return bad("whole or partial");
+        } else if (a == "--restart") {
+            o.restart = parse_restart(t);
+            if (!o.restart) return bad("none or luby:UNIT (UNIT a positive number of iterations)");
+        } else if (a == "--threads") {
+            unsigned n = 0;
+            if (!parse_whole(t, n) || n < 1 || n > 256) return bad("a whole number from 1 to 256");
+            o.threads = n;
+        } else if (a == "--range-scope" || a == "--resolution-scope") {
+            const auto sc = parse_scope(t);
+            if (!sc) return bad("level or full");
+            (a == "--range-scope" ? o.range_scope : o.resolution_scope) = sc;
         } else if (a == "--jobs") {
             unsigned n = 0;
             if (!parse_whole(t, n) || n < 1) return bad("a whole number >= 1");
@@ -238,6 +256,10 @@ json identity(const Options& o, std::uint64_t runs_total, std::uint64_t base_see
     // Only when given, so that benches logged before the option existed still resume.
     if (o.fiber_base) id["fiber_base"] = to_string(*o.fiber_base);
     if (o.extend) id["extend"] = to_string(*o.extend);
+    if (o.restart) id["restart"] = o.restart->kind == RestartKind::Luby ? "luby:" + std::to_string(o.restart->unit) : "none";
+    if (o.threads > 1) id["threads"] = o.threads;
+    if (o.range_scope) id["range_scope"] = to_string(*o.range_scope);
+    if (o.resolution_scope) id["resolution_scope"] = to_string(*o.resolution_scope);
     return id;
 }
 
@@ -425,6 +447,12 @@ int bench(Args args) {
         if (o.no_simplify) p.settings.simplify = false;
         if (o.fiber_base) p.settings.fiber_base = *o.fiber_base;
         if (o.extend) p.settings.extend = *o.extend;
+        if (o.restart) {
+            p.settings.restart = o.restart->kind;
+            p.settings.restart_unit = o.restart->unit;
+        }
+        if (o.range_scope) p.settings.range_scope = *o.range_scope;
+        if (o.resolution_scope) p.settings.resolution_scope = *o.resolution_scope;
         if (o.vs_ompl && p.settings.extend != Extend::Whole) {
             // OMPL's RRT and QRRT keep nothing of a blocked step: the two sides would plan differently.
             std::fprintf(stderr, "qsplan bench: --vs-ompl compares like with like, and OMPL keeps only whole steps; "
@@ -455,6 +483,7 @@ int bench(Args args) {
     eo.file = o.file;
     eo.sets = o.sets;
     eo.ompl_planner = o.ompl_planner;
+    eo.threads = o.threads;
     eo.ompl_bin = o.ompl_bin.empty() ? default_ompl_bin() : o.ompl_bin;
     if (o.vs_ompl && access(eo.ompl_bin.c_str(), X_OK) != 0) {
         std::fprintf(stderr, "qsplan bench: --vs-ompl needs qsplan_ompl, not found at %s (--ompl-bin PATH)\n", eo.ompl_bin.c_str());

@@ -5,6 +5,7 @@
 
 #include "dsl/frontend.hpp"
 #include "engine/core/setting_names.hpp"
+#include "engine/planner/sequences.hpp"
 #include "tools/qsplan/commands.hpp"
 
 namespace qs::cli {
@@ -83,6 +84,12 @@ std::string summary(const Model& m) {
            ", time " + num(st.time_limit) + " s, iterations " + std::to_string(st.iteration_limit) + ", seed " +
            std::to_string(st.seed) + ", simplify " + (st.simplify ? "on" : "off") + ", fiber_base " + to_string(st.fiber_base) +
            ", extend " + to_string(st.extend) + "\n";
+    // Only when set, so that summaries of files without them read as before.
+    if (m.problem.auto_sequence) out += "sequence auto: the portfolio (" + plural(auto_candidates(m).size(), "candidate", "candidates") + ")\n";
+    if (st.restart != RestartKind::Unset) out += "restart " + restart_text(st.restart, st.restart_unit) + "\n";
+    if (st.range == 0 && (st.range_fraction != 0.2 || st.range_scope != Scope::Level))
+        out += "range " + num(st.range_fraction) + (st.range_scope == Scope::Full ? " of full" : " per level") + "\n";
+    if (st.resolution_scope == Scope::Full) out += "resolution " + num(st.resolution) + " of full\n";
     return out;
 }
 

@@ -1,6 +1,10 @@
-// qsplan FILE.qs [--out PATH.json] [--seed N] [--time S] [--iterations N] [--sequence NAME]
+// qsplan FILE.qs [--out PATH.json] [--seed N] [--time S] [--iterations N] [--sequence NAME|auto]
 //                [--checker native|fcl] [--fiber-base vertex|edge]
 //                [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...
+//                [--restart none|luby:UNIT] [--threads N] [--range-scope level|full]
+//                [--resolution-scope level|full]
+// With restarts, `--sequence auto` or more than one thread the run goes through the portfolio
+// (engine/planner/portfolio.hpp); otherwise it is one plain QRRT run, as before either existed.
 // Compiles the file, checks start and goal, plans with QRRT, prints a summary and writes the
 // result as JSON (whole or not at all). Exit 0 solved, 1 not solved within the limits, 2 bad
 // input, 130 interrupted (SIGINT/SIGTERM; no output file then).
@@ -8,6 +12,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,7 +25,9 @@
 #include "engine/collision/certified_checker.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/core/setting_names.hpp"
+#include "engine/planner/portfolio.hpp"
 #include "engine/planner/qrrt.hpp"
+#include "engine/planner/sequences.hpp"
 #include "engine/core/space.hpp"
 #include "tools/qsplan/commands.hpp"
 #include "tools/qsplan/endpoints.hpp"
@@ -33,8 +40,10 @@ namespace {
 int usage_error(const std::string& message) {
     std::fprintf(stderr, "qsplan: %s\n", message.c_str());
     std::fputs("usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N]\n"
-               "                      [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]\n"
-               "                      [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...\n",
+               "                      [--sequence NAME|auto] [--checker native|fcl] [--fiber-base vertex|edge]\n"
+               "                      [--extend whole|partial] [--no-simplify] [--set NAME=VALUE]...\n"
+               "                      [--restart none|luby:UNIT] [--threads N] [--range-scope level|full]\n"
+               "                      [--resolution-scope level|full]\n",
                stderr);
     return 2;
 }
@@ -53,6 +62,9 @@ struct PlanArgs {
     std::optional<double> time;
     std::optional<FiberBase> fiber_base;
     std::optional<Extend> extend;
+    std::optional<RestartSpec> restart;
+    std::optional<Scope> range_scope, resolution_scope;
+    unsigned threads = 1;
     bool no_simplify = false;
     std::vector<Override> overrides;
 };
@@ -65,7 +77,8 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
             return args[++i];
         };
         if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
-            arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--set") {
+            arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--set" || arg == "--restart" ||
+            arg == "--threads" || arg == "--range-scope" || arg == "--resolution-scope") {
             const auto v = value();
             if (!v) return fail(std::string(arg) + " needs a value");
             if (arg == "--out") {
@@ -91,6 +104,19 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
             } else if (arg == "--extend") {
                 a.extend = parse_extend(*v);
                 if (!a.extend) return fail("--extend is whole or partial, not '" + std::string(*v) + "'");
+            } else if (arg == "--restart") {
+                a.restart = parse_restart(*v);
+                if (!a.restart)
+                    return fail("--restart is none or luby:UNIT with UNIT a positive number of iterations (e.g. luby:1000), not '" +
+                                std::string(*v) + "'");
+            } else if (arg == "--threads") {
+                const auto n = parse_number<unsigned>(*v);
+                if (!n || *n < 1 || *n > 256) return fail("--threads takes a whole number from 1 to 256, not '" + std::string(*v) + "'");
+                a.threads = *n;
+            } else if (arg == "--range-scope" || arg == "--resolution-scope") {
+                const auto sc = parse_scope(*v);
+                if (!sc) return fail(std::string(arg) + " is level or full, not '" + std::string(*v) + "'");
+                (arg == "--range-scope" ? a.range_scope : a.resolution_scope) = sc;
             } else {
                 auto o = parse_override(*v);
                 if (!o) return fail("--set " + std::string(*v) + ": " + o.error());
@@ -130,7 +156,16 @@ std::optional<std::string> endpoint_error(const Model& m, Checker& checker, cons
     return std::nullopt;
 }
 
-std::string result_json(const Model& m, const Sequence& seq, const Settings& st, const PlanArgs& a, const PlanResult& r) {
+// What a portfolio run adds to the result: its candidates, schedule and which job solved.
+struct PortfolioInfo {
+    bool used = false;
+    std::vector<Sequence> candidates;
+    unsigned threads = 1;
+    PortfolioResult result;
+};
+
+std::string result_json(const Model& m, const Sequence& seq, const Settings& st, const PlanArgs& a, const PlanResult& r,
+                        const PortfolioInfo& pf) {
     using nlohmann::json;
     json levels = json::array();
     for (const auto& l : r.levels) levels.push_back({{"name", l.name}, {"dimension", l.dimension}, {"nodes", l.nodes}});
@@ -165,6 +200,21 @@ std::string result_json(const Model& m, const Sequence& seq, const Settings& st,
     };
     std::string out = "{\n";
     for (const auto& [k, v] : fields) out += "  \"" + std::string(k) + "\": " + v.dump() + ",\n";
+    if (pf.used) {
+        // Only for portfolio runs, so that other results read as before. `sequence` above is the
+        // candidate that solved (the last one tried when none did); restart and run_seed replay it.
+        json cands = json::array();
+        for (const Sequence& c : pf.candidates) cands.push_back(c.name);
+        const std::pair<const char*, json> more[] = {
+            {"restart", pf.result.restart},
+            {"run_seed", pf.result.run_seed},
+            {"restart_policy", st.restart == RestartKind::Luby ? restart_text(st.restart, st.restart_unit) : std::string("none")},
+            {"candidates", cands},
+            {"threads", pf.threads},
+            {"jobs", pf.result.jobs},
+        };
+        for (const auto& [k, v] : more) out += "  \"" + std::string(k) + "\": " + v.dump() + ",\n";
+    }
     out += "  \"path\": [";
     for (std::size_t w = 0; w < r.waypoints(); ++w) {
         json q = json::array();
@@ -229,27 +279,51 @@ int plan(Args args) {
     if (a.fiber_base) st.fiber_base = *a.fiber_base;
     if (a.extend) st.extend = *a.extend;
 
+    if (a.restart) {
+        st.restart = a.restart->kind;
+        st.restart_unit = a.restart->unit;
+    }
+    if (a.range_scope) st.range_scope = *a.range_scope;
+    if (a.resolution_scope) st.resolution_scope = *a.resolution_scope;
+
     if (model.problem.sequences.empty()) {
         std::fprintf(stderr, "qsplan: %s has no sequence to plan with\n", a.file.c_str());
         return 2;
     }
+    PortfolioInfo pf;
+    pf.threads = a.threads;
+    const bool use_auto = a.sequence == "auto" || (a.sequence.empty() && model.problem.auto_sequence);
     const Sequence* seq = &model.problem.sequences.front();
-    if (!a.sequence.empty()) {
+    if (use_auto) {
+        pf.candidates = auto_candidates(model);
+        if (st.restart == RestartKind::Unset) {
+            st.restart = RestartKind::Luby;
+            st.restart_unit = kAutoRestartUnit;
+        }
+        if (st.restart == RestartKind::None && a.threads <= 1) {
+            std::fprintf(stderr, "qsplan: --sequence auto on one thread interleaves its candidates by restarts, and "
+                                 "--restart none leaves it none: give --restart luby:UNIT or --threads N\n");
+            return 2;
+        }
+    } else if (!a.sequence.empty()) {
         seq = nullptr;
         for (const auto& s : model.problem.sequences)
             if (s.name == a.sequence) seq = &s;
         if (!seq) {
             std::string known;
             for (const auto& s : model.problem.sequences) known += "\n  " + s.name + " = " + sequence_text(model, s);
-            std::fprintf(stderr, "qsplan: %s has no sequence '%s'; its sequences are:%s\n", a.file.c_str(),
-                         a.sequence.c_str(), known.c_str());
+            std::fprintf(stderr, "qsplan: %s has no sequence '%s'; its sequences are:%s\n  auto = the portfolio of them\n",
+                         a.file.c_str(), a.sequence.c_str(), known.c_str());
             return 2;
         }
     }
-    if (auto ok = check_sequence(model, *seq); !ok) {
-        std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), ok.error().c_str());
-        return 2;
-    }
+    if (!use_auto) pf.candidates = {*seq};
+    for (const Sequence& c : pf.candidates)
+        if (auto ok = check_sequence(model, c); !ok) {
+            std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), ok.error().c_str());
+            return 2;
+        }
+    pf.used = use_auto || st.restart == RestartKind::Luby || a.threads > 1;
 
     NativeChecker native(model);
     FclChecker fcl(model);
@@ -267,6 +341,26 @@ int plan(Args args) {
     // Native planning re-checks its paths with FCL's verdicts, certified natively where it can
     // (engine/collision/certified_checker.hpp); --checker fcl uses FCL for everything.
     const PlanResult r = [&] {
+        if (pf.used) {
+            // One set of checkers per thread over the shared, read-only model; thread 0 takes the ones above.
+            struct Checkers {
+                std::unique_ptr<NativeChecker> native;
+                std::unique_ptr<FclChecker> fcl;
+            };
+            std::vector<Checkers> extra(a.threads);
+            for (unsigned w = 1; w < a.threads; ++w)
+                extra[w] = {std::make_unique<NativeChecker>(model), std::make_unique<FclChecker>(model)};
+            const PlanJob job = [&](unsigned w, const Sequence& sq, const Settings& js, const std::atomic<bool>* stop) {
+                NativeChecker& nat = w == 0 ? native : *extra[w].native;
+                FclChecker& f = w == 0 ? fcl : *extra[w].fcl;
+                if (a.checker == "fcl") return plan_qrrt(model, sq, js, f, f, stop);
+                CertifiedChecker fine(model, f);
+                return plan_qrrt(model, sq, js, nat, fine, stop);
+            };
+            pf.result = plan_portfolio(pf.candidates, st, a.threads, job, &g_stop);
+            seq = &pf.candidates[pf.result.candidate];
+            return pf.result.plan;
+        }
         if (a.checker == "fcl") return plan_qrrt(model, *seq, st, fcl, fcl, &g_stop);
         CertifiedChecker fine(model, fcl);
         return plan_qrrt(model, *seq, st, native, fine, &g_stop);
@@ -277,8 +371,14 @@ int plan(Args args) {
         return 130;
     }
     print_summary(model, *seq, st, r);
+    if (pf.used)
+        std::printf("  portfolio: %zu candidate%s, restart %s, %u thread%s; restart %llu (seed %llu) solved after %llu jobs\n",
+                    pf.candidates.size(), pf.candidates.size() == 1 ? "" : "s",
+                    st.restart == RestartKind::Luby ? restart_text(st.restart, st.restart_unit).c_str() : "none", a.threads,
+                    a.threads == 1 ? "" : "s", static_cast<unsigned long long>(pf.result.restart),
+                    static_cast<unsigned long long>(pf.result.run_seed), static_cast<unsigned long long>(pf.result.jobs));
     if (!a.out.empty() && !g_stop.load()) {
-        auto written = write_file_atomically(a.out, result_json(model, *seq, st, a, r));
+        auto written = write_file_atomically(a.out, result_json(model, *seq, st, a, r, pf));
         if (!written) {
             std::fprintf(stderr, "qsplan: %s\n", written.error().c_str());
             return 2;
