@@ -230,8 +230,18 @@ void Checker::problem(const Deferred& d) {
                     restart_none = kw;
                     return true;
                 }
-                const auto v = integer(p, kw, "the restart unit (iterations)", 1, kMaxInteger);
+                const std::string unit_help = "the unit is the first restart's budget in iterations, e.g. `restart luby 1000`";
+                if (p.done()) {
+                    error(item_span(p, kw), "expected the restart unit (iterations) after `luby`", unit_help);
+                    return false;
+                }
+                const NodeId un = p.peek();
+                const auto v = number(p, kw, "the restart unit (iterations)");
                 if (!v) return false;
+                if (*v != std::floor(*v) || *v < 1 || *v > kMaxInteger) {
+                    error(t.span(un), "the restart unit must be a whole number of iterations, at least 1, found " + fmt(*v), unit_help);
+                    return false;
+                }
                 s.restart = RestartKind::Luby;
                 s.restart_unit = static_cast<std::uint64_t>(*v);
                 return true;

@@ -44,6 +44,9 @@ qs_test(test_portfolio SOURCES test_portfolio.cpp LIBS qs_engine qs_fcl qs_test_
 qs_test(test_plan_cli SOURCES test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json LABEL cli)
 add_dependencies(test_plan_cli qsplan)
 target_compile_definitions(test_plan_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")
+# `--sequence auto`, `--restart`, `--threads` end to end (determinism, replay, verify, bench).
+add_test(NAME portfolio_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_portfolio_cli.sh $<TARGET_FILE:qsplan>)
+set_tests_properties(portfolio_cli PROPERTIES LABELS cli)
 
 if(QSPLAN_WITH_OMPL)  # else configured without OMPL on purpose (-DQSPLAN_WITH_OMPL=OFF)
   qs_test(test_ompl_bridge SOURCES test_ompl_bridge.cpp
