@@ -88,7 +88,7 @@ PortfolioResult run_one_thread(std::span<const Sequence> candidates, const Setti
             left = settings.iteration_limit - totals.iterations;
         }
         const Job jb = sched.at(j);
-        PlanResult r = job(0, candidates[jb.candidate], job_settings(settings, jb, time_left, left), stop);
+        PlanResult r = job(0, candidates[jb.candidate], job_settings(settings, jb, time_left, left), stop, nullptr);
         totals.add(r);
         out.candidate = jb.candidate;
         out.restart = jb.restart;
@@ -108,18 +108,28 @@ PortfolioResult run_threads(std::span<const Sequence> candidates, const Settings
                             unsigned threads, const PlanJob& job, const std::atomic<bool>* stop) {
     const auto t0 = Clock::now();
     std::atomic<std::uint64_t> next{0};
-    std::atomic<bool> halt{false};
-    std::atomic<unsigned> running{threads};
+    // Each thread's job stops on its own flag, so that a winner can go on shortcutting while
+    // the others stop; a job raises its thread's `connected` flag the moment its full level has
+    // a path, and the watching loop below then stops every other thread.
+    const std::unique_ptr<std::atomic<bool>[]> halt(new std::atomic<bool>[threads]);
+    const std::unique_ptr<std::atomic<bool>[]> connected(new std::atomic<bool>[threads]);
+    const std::unique_ptr<std::atomic<bool>[]> running(new std::atomic<bool>[threads]);
+    std::vector<Clock::time_point> ended(threads);  // when each thread left its last job
+    for (unsigned w = 0; w < threads; ++w) {
+        halt[w] = false;
+        connected[w] = false;
+        running[w] = true;
+    }
     // Iterations handed out to jobs, never more than the limit (a job returns what it left).
     std::atomic<std::uint64_t> claimed{0};
     std::mutex mutex;
     PortfolioResult out;
     Totals totals;
     bool have_winner = false, have_any = false, iterations_out = false;
-    Clock::time_point halted_at{};
+    std::atomic<bool> won{false};
     const auto worker = [&](unsigned w) {
         for (;;) {
-            if (halt.load(std::memory_order_relaxed)) break;
+            if (halt[w].load(std::memory_order_relaxed) || won.load()) break;
             const std::uint64_t j = next.fetch_add(1);
             if (!sched.exists(j)) break;
             const double time_left = settings.time_limit - seconds_since(t0);
@@ -141,7 +151,7 @@ PortfolioResult run_threads(std::span<const Sequence> candidates, const Settings
             }
             Job capped = jb;
             if (take > 0) capped.budget = take;
-            PlanResult r = job(w, candidates[jb.candidate], job_settings(settings, capped, time_left, 0), &halt);
+            PlanResult r = job(w, candidates[jb.candidate], job_settings(settings, capped, time_left, 0), &halt[w], &connected[w]);
             if (take > 0) claimed.fetch_sub(take - std::min(take, r.iterations));
             std::lock_guard<std::mutex> lock(mutex);
             totals.add(r);
@@ -156,27 +166,42 @@ PortfolioResult run_threads(std::span<const Sequence> candidates, const Settings
             }
             if (solved) {
                 have_winner = true;
-                halted_at = Clock::now();
-                halt.store(true);
+                won.store(true);  // no thread takes another job
             }
         }
-        running.fetch_sub(1);
+        ended[w] = Clock::now();
+        running[w].store(false);
     };
     std::vector<std::thread> pool;
     pool.reserve(threads);
     for (unsigned w = 0; w < threads; ++w) pool.emplace_back(worker, w);
-    // The caller's stop reaches the jobs through `halt`, which only this loop and a winner set.
+    // The watcher: the caller's stop and a connected job reach the others' flags within a poll.
     bool interrupted = false;
-    while (running.load() > 0) {
-        if (stop && stop->load(std::memory_order_relaxed) && !halt.load()) {
+    int first = -1;  // the thread whose job connected first
+    Clock::time_point halted_at{};
+    for (;;) {
+        bool any_running = false;
+        for (unsigned w = 0; w < threads; ++w) any_running = any_running || running[w].load();
+        if (!any_running) break;
+        if (stop && !interrupted && stop->load(std::memory_order_relaxed)) {
             interrupted = true;
-            halt.store(true);
+            for (unsigned w = 0; w < threads; ++w) halt[w].store(true);
         }
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        for (unsigned w = 0; first < 0 && w < threads; ++w)
+            if (connected[w].load()) {
+                first = static_cast<int>(w);
+                halted_at = Clock::now();
+                for (unsigned v = 0; v < threads; ++v)
+                    if (v != w) halt[v].store(true);
+            }
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
-    const auto all_done = Clock::now();
     for (auto& t : pool) t.join();
-    if (have_winner) out.stop_latency_s = std::chrono::duration<double>(all_done - halted_at).count();
+    if (first >= 0) {
+        for (unsigned w = 0; w < threads; ++w)
+            if (static_cast<int>(w) != first)
+                out.stop_latency_s = std::max(out.stop_latency_s, std::chrono::duration<double>(ended[w] - halted_at).count());
+    }
     if (!out.plan.solved)
         out.plan.stop = interrupted ? StopReason::Interrupted : iterations_out ? StopReason::IterationLimit : StopReason::TimeLimit;
     finish(out, totals, t0);

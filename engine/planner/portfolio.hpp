@@ -11,9 +11,10 @@
 // function of the seed (bit-identical path, same restart and candidate) as long as the iteration
 // limit rather than the time limit ends the search.
 // N threads: each takes the next job in the same order (one atomic counter), with its own
-// checkers over the shared read-only model; the first job to solve wins and sets a stop flag
-// that the others check every iteration (Qrrt's `stop`), so they end within an iteration,
-// well under a millisecond on the bundled robots. Which job wins then depends on timing, so the
+// checkers over the shared read-only model. The first job whose full level connects wins: a
+// watching loop (polling every 0.1 ms) raises the other threads' stop flags, which their jobs
+// check every iteration (Qrrt's `stop`), so they end within an iteration while the winner
+// shortcuts its path. Which job wins then depends on timing, so the
 // result is no longer a function of the seed; what stays deterministic is each job: the winner's
 // path is bit-identical to the one its (candidate, restart, seed) gives on one thread, and the
 // result names all three, so it can be replayed (`--sequence NAME --seed RUN_SEED`).
@@ -30,12 +31,13 @@ namespace qs {
 
 // The Luby unit `sequence auto` restarts with when the problem sets none (iterations): chosen by
 // measurement (EXPERIMENTS.md, "auto against the best, the mean and the trivial sequence").
-inline constexpr std::uint64_t kAutoRestartUnit = 1000;
+inline constexpr std::uint64_t kAutoRestartUnit = 3000;
 
 // One QRRT run of sequence `seq` with `settings` on `worker`'s checkers (worker < threads),
-// stopping as Interrupted once `stop` is set. Called once per job, not per iteration.
+// stopping as Interrupted once `stop` is set and setting `solved` (when given) the moment the
+// full level has its path (plan_qrrt's last two arguments). Called once per job.
 using PlanJob = std::function<PlanResult(unsigned worker, const Sequence& seq, const Settings& settings,
-                                         const std::atomic<bool>* stop)>;
+                                         const std::atomic<bool>* stop, std::atomic<bool>* solved)>;
 
 struct PortfolioResult {
     // The winning job's run (the last job's when none solved), except that time_s, iterations,
@@ -45,7 +47,7 @@ struct PortfolioResult {
     std::uint64_t restart = 0;    // the winner's restart index
     std::uint64_t run_seed = 0;   // the seed that job planned with
     std::uint64_t jobs = 0;       // jobs started
-    // Threads only: from the winner's stop flag to the last other job's end (0 without a winner).
+    // Threads only: from the first connection to the last other thread's end (0 without one).
     double stop_latency_s = 0;
 };
 

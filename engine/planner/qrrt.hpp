@@ -92,9 +92,12 @@ struct PlanResult {
 
 // Plans from model.problem.start to model.problem.goal through `sequence` (check_sequence must
 // accept it). `stop`, when given, ends the run as Interrupted within one iteration of being set.
+// `solved`, when given, is set as soon as the full level has its path, before shortcutting, so
+// that a portfolio can stop the other runs at once (engine/planner/portfolio.hpp).
 template <CollisionChecker Checker, CollisionChecker FineChecker>
 [[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
-                                   Checker& checker, FineChecker& fine, const std::atomic<bool>* stop = nullptr);
+                                   Checker& checker, FineChecker& fine, const std::atomic<bool>* stop = nullptr,
+                                   std::atomic<bool>* solved = nullptr);
 
 template <CollisionChecker Checker>
 [[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
@@ -153,8 +156,8 @@ template <class Checker, class FineChecker>
 class Qrrt {
 public:
     Qrrt(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
-         FineChecker& fine, const std::atomic<bool>* stop)
-        : model_(model), settings_(settings), checker_(checker), fine_(fine), stop_(stop), rng_(settings.seed) {
+         FineChecker& fine, const std::atomic<bool>* stop, std::atomic<bool>* solved = nullptr)
+        : model_(model), settings_(settings), checker_(checker), fine_(fine), stop_(stop), solved_(solved), rng_(settings.seed) {
         // Room for a few thousand nodes per level up front; beyond that the vectors grow amortised.
         const std::size_t reserve = settings.iteration_limit > 0 ? std::min<std::uint64_t>(settings.iteration_limit + 1, 4096) : 4096;
         for (auto& s : setup_levels(model, sequence, settings))
@@ -197,6 +200,7 @@ public:
         r.iterations = iterations_;
         r.stride = static_cast<std::uint16_t>(levels_[full]->setup.metric.stride());
         if (r.solved) {
+            if (solved_) solved_->store(true);
             const Metric& m = levels_[full]->setup.metric;
             r.path = raw_path_;
             r.path_length_raw = path_length(m, r.path);
@@ -364,6 +368,7 @@ private:
     Checker& checker_;
     FineChecker& fine_;
     const std::atomic<bool>* stop_;
+    std::atomic<bool>* solved_;
     Rng rng_;
     std::vector<std::unique_ptr<LevelState<Checker>>> levels_;
     std::vector<std::uint64_t> nodes_;
@@ -377,8 +382,8 @@ private:
 
 template <CollisionChecker Checker, CollisionChecker FineChecker>
 PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
-                     FineChecker& fine, const std::atomic<bool>* stop) {
-    detail::Qrrt<Checker, FineChecker> q(model, sequence, settings, checker, fine, stop);
+                     FineChecker& fine, const std::atomic<bool>* stop, std::atomic<bool>* solved) {
+    detail::Qrrt<Checker, FineChecker> q(model, sequence, settings, checker, fine, stop, solved);
     return q.run();
 }
 

@@ -35,6 +35,7 @@ struct Executor::Worker {
     // A portfolio run's threads beyond the first (--threads): checkers of their own.
     std::vector<std::unique_ptr<NativeChecker>> more_native;
     std::vector<std::unique_ptr<FclChecker>> more_fcl;
+    std::vector<std::unique_ptr<CertifiedChecker>> more_fine;  // over more_fcl (a certified checker copies the model)
 };
 
 // Succeeds when the path in the result file `file` joins start and goal collision-free at the fine
@@ -109,24 +110,24 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
         w.fcl = std::make_unique<FclChecker>(p.model);
         // (Not with --checker fcl, which re-checks with FCL itself.)
         w.fine = options_.fcl_planning ? nullptr : std::make_unique<CertifiedChecker>(p.model, *w.fcl);
+        w.more_fine.clear();
         w.more_native.clear();
         w.more_fcl.clear();
         for (unsigned t = 1; t < options_.threads; ++t) {
             w.more_native.push_back(std::make_unique<NativeChecker>(p.model));
             w.more_fcl.push_back(std::make_unique<FclChecker>(p.model));
+            w.more_fine.push_back(options_.fcl_planning ? nullptr : std::make_unique<CertifiedChecker>(p.model, *w.more_fcl.back()));
         }
         w.point = static_cast<int>(spec.assignment);
     }
     Settings settings = p.settings;
     settings.seed = spec.seed;
     const BenchSequence& bs = p.sequences[spec.sequence];
-    const PlanJob job = [&](unsigned t, const Sequence& seq, const Settings& s, const std::atomic<bool>* stop) {
+    const PlanJob job = [&](unsigned t, const Sequence& seq, const Settings& s, const std::atomic<bool>* stop, std::atomic<bool>* solved) {
         NativeChecker& native = t == 0 ? *w.native : *w.more_native[t - 1];
         FclChecker& fcl = t == 0 ? *w.fcl : *w.more_fcl[t - 1];
-        if (options_.fcl_planning) return plan_qrrt(p.model, seq, s, fcl, fcl, stop);
-        if (t == 0) return plan_qrrt(p.model, seq, s, native, *w.fine, stop);
-        CertifiedChecker fine(p.model, fcl);
-        return plan_qrrt(p.model, seq, s, native, fine, stop);
+        if (options_.fcl_planning) return plan_qrrt(p.model, seq, s, fcl, fcl, stop, solved);
+        return plan_qrrt(p.model, seq, s, native, t == 0 ? *w.fine : *w.more_fine[t - 1], stop, solved);
     };
     // `auto`, restarts or threads go through the portfolio; a plain run stays one QRRT run.
     const bool restarts = settings.restart == RestartKind::Luby;
@@ -145,7 +146,7 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
         restart = pr.restart;
         res = std::move(pr.plan);
     } else {
-        res = job(0, bs.as_sequence(), settings, &stop_);
+        res = job(0, bs.as_sequence(), settings, &stop_, nullptr);
     }
     if (res.stop == StopReason::Interrupted) return std::nullopt;
     RunRecord r = start_record(p, spec, options_.ompl_planner);

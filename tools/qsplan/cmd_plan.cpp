@@ -212,6 +212,8 @@ std::string result_json(const Model& m, const Sequence& seq, const Settings& st,
             {"candidates", cands},
             {"threads", pf.threads},
             {"jobs", pf.result.jobs},
+            // Threads: from the winner's stop flag to the last other job's end.
+            {"stop_latency_s", pf.result.stop_latency_s},
         };
         for (const auto& [k, v] : more) out += "  \"" + std::string(k) + "\": " + v.dump() + ",\n";
     }
@@ -343,19 +345,22 @@ int plan(Args args) {
     const PlanResult r = [&] {
         if (pf.used) {
             // One set of checkers per thread over the shared, read-only model; thread 0 takes the ones above.
+            // Made once, not per job: a certified checker copies and grows the model.
             struct Checkers {
                 std::unique_ptr<NativeChecker> native;
                 std::unique_ptr<FclChecker> fcl;
+                std::unique_ptr<CertifiedChecker> fine;
             };
-            std::vector<Checkers> extra(a.threads);
-            for (unsigned w = 1; w < a.threads; ++w)
-                extra[w] = {std::make_unique<NativeChecker>(model), std::make_unique<FclChecker>(model)};
-            const PlanJob job = [&](unsigned w, const Sequence& sq, const Settings& js, const std::atomic<bool>* stop) {
-                NativeChecker& nat = w == 0 ? native : *extra[w].native;
-                FclChecker& f = w == 0 ? fcl : *extra[w].fcl;
-                if (a.checker == "fcl") return plan_qrrt(model, sq, js, f, f, stop);
-                CertifiedChecker fine(model, f);
-                return plan_qrrt(model, sq, js, nat, fine, stop);
+            std::vector<Checkers> sets(a.threads);
+            for (unsigned w = 0; w < a.threads; ++w) {
+                if (w > 0) sets[w] = {std::make_unique<NativeChecker>(model), std::make_unique<FclChecker>(model), nullptr};
+                if (a.checker != "fcl") sets[w].fine = std::make_unique<CertifiedChecker>(model, w == 0 ? fcl : *sets[w].fcl);
+            }
+            const PlanJob job = [&](unsigned w, const Sequence& sq, const Settings& js, const std::atomic<bool>* stop, std::atomic<bool>* solved) {
+                NativeChecker& nat = w == 0 ? native : *sets[w].native;
+                FclChecker& f = w == 0 ? fcl : *sets[w].fcl;
+                if (a.checker == "fcl") return plan_qrrt(model, sq, js, f, f, stop, solved);
+                return plan_qrrt(model, sq, js, nat, *sets[w].fine, stop, solved);
             };
             pf.result = plan_portfolio(pf.candidates, st, a.threads, job, &g_stop);
             seq = &pf.candidates[pf.result.candidate];
