@@ -66,6 +66,18 @@ check "check: shows the restart" grep -q "^restart luby 700$" "$work/check.txt"
 "$qsplan" "$work/auto.qs" --seed 3 --time 120 --out "$work/f.json" > /dev/null
 check "the file's auto and unit are used" grep -q '"restart_policy": "luby 700"' "$work/f.json"
 
+# `range F of full` and `resolution F of full` in the file are the command line's scopes.
+sed 's/^  time 60 s$/  range 0.2 of full\n  resolution 0.01 of full\n  time 60 s/' "$arm" > "$work/full.qs"
+sed -i 's|include "scenes/|include "'"$PWD"'/robots/scenes/|' "$work/full.qs"
+"$qsplan" check "$work/full.qs" > "$work/check_full.txt"
+check "check: shows the range's scope" grep -q "^range 0.2 of full$" "$work/check_full.txt"
+check "check: shows the resolution's scope" grep -q "^resolution 0.01 of full$" "$work/check_full.txt"
+"$qsplan" "$work/full.qs" --seed 2 --out "$work/s1.json" > /dev/null
+"$qsplan" "$arm" --seed 2 --range-scope full --resolution-scope full --out "$work/s2.json" > /dev/null
+"$qsplan" "$arm" --seed 2 --out "$work/s3.json" > /dev/null
+check "scopes: the file's and the command line's plan alike" same_field "$work/s1.json" "$work/s2.json" path
+check "scopes: of full plans otherwise than per level" differ "$work/s1.json" "$work/s3.json"
+
 # qsplan bench runs `auto` as a sequence and logs who solved.
 "$qsplan" bench "$arm" --sequences even,auto --runs 2 --time 20 --jobs 1 --no-progress --out "$work/bench" > /dev/null 2>&1
 check "bench: auto's runs are logged with solved_by" python3 - "$work/bench/runs.jsonl" <<'EOF'
