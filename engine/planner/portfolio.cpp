@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <thread>
 
@@ -127,6 +128,8 @@ PortfolioResult run_threads(std::span<const Sequence> candidates, const Settings
     Totals totals;
     bool have_winner = false, have_any = false, iterations_out = false;
     std::atomic<bool> won{false};
+    std::mutex exit_mutex;
+    std::condition_variable exited;
     const auto worker = [&](unsigned w) {
         for (;;) {
             if (halt[w].load(std::memory_order_relaxed) || won.load()) break;
@@ -170,7 +173,12 @@ PortfolioResult run_threads(std::span<const Sequence> candidates, const Settings
             }
         }
         ended[w] = Clock::now();
-        running[w].store(false);
+        {
+            // Under the lock, so that the watcher cannot miss the notification between its test and its wait.
+            std::lock_guard<std::mutex> lock(exit_mutex);
+            running[w].store(false);
+        }
+        exited.notify_all();
     };
     std::vector<std::thread> pool;
     pool.reserve(threads);
@@ -179,10 +187,14 @@ PortfolioResult run_threads(std::span<const Sequence> candidates, const Settings
     bool interrupted = false;
     int first = -1;  // the thread whose job connected first
     Clock::time_point halted_at{};
+    const auto still_running = [&] {
+        unsigned n = 0;
+        for (unsigned w = 0; w < threads; ++w) n += running[w].load() ? 1 : 0;
+        return n;
+    };
     for (;;) {
-        bool any_running = false;
-        for (unsigned w = 0; w < threads; ++w) any_running = any_running || running[w].load();
-        if (!any_running) break;
+        const unsigned alive = still_running();
+        if (alive == 0) break;
         if (stop && !interrupted && stop->load(std::memory_order_relaxed)) {
             interrupted = true;
             for (unsigned w = 0; w < threads; ++w) halt[w].store(true);
@@ -194,7 +206,9 @@ PortfolioResult run_threads(std::span<const Sequence> candidates, const Settings
                 for (unsigned v = 0; v < threads; ++v)
                     if (v != w) halt[v].store(true);
             }
-        std::this_thread::sleep_for(std::chrono::microseconds(100));
+        // Woken at once when a thread ends (a short run should not wait out a poll); else 0.1 ms.
+        std::unique_lock<std::mutex> lock(exit_mutex);
+        exited.wait_for(lock, std::chrono::microseconds(100), [&] { return still_running() < alive; });
     }
     for (auto& t : pool) t.join();
     if (first >= 0) {
