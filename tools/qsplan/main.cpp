@@ -10,9 +10,10 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N] [--sequence NAME]\n"
+    "usage: qsplan FILE.qs [--out PATH.json] [--seed N] [--time SECONDS] [--iterations N] [--sequence NAME|auto]\n"
     "                      [--checker native|fcl] [--fiber-base vertex|edge] [--extend whole|partial]\n"
-    "                      [--no-simplify] [--set NAME=VALUE]\n"
+    "                      [--no-simplify] [--set NAME=VALUE] [--restart none|luby:UNIT] [--threads N]\n"
+    "                      [--range-scope level|full] [--resolution-scope level|full]\n"
     "       qsplan check FILE.qs [--set NAME=VALUE]\n"
     "       qsplan verify FILE.qs PATH.json\n"
     "       qsplan render FILE.qs [--path PATH.json] -o SCENE.svg|SCENE.html\n"
