@@ -459,6 +459,14 @@ int bench(Args args) {
                                  "%s asks for `extend partial`: add --extend whole\n", o.file.c_str());
             return 2;
         }
+        if (o.vs_ompl && (p.settings.range_scope == Scope::Full || p.settings.resolution_scope == Scope::Full ||
+                          (p.settings.range == 0 && p.settings.range_fraction != 0.2))) {
+            // OMPL 1.5.2's QRRT gives every level 0.2 and 0.01 of its own extent (design/facts.md).
+            std::fprintf(stderr, "qsplan bench: --vs-ompl compares like with like, and OMPL's QRRT takes range and resolution "
+                                 "per level; %s asks otherwise: drop `of full` (or --range-scope/--resolution-scope full)\n",
+                         o.file.c_str());
+            return 2;
+        }
         {
             NativeChecker checker(*model);
             const std::size_t full = model->levels.size() - 1;
