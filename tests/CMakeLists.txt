@@ -57,6 +57,10 @@ qs_test(test_trees SOURCES test_trees.cpp LIBS qs_tool_common qs_toy_models LABE
 qs_test(test_render_cli SOURCES test_render_cli.cpp LIBS qs_cli_run LABEL cli)
 add_dependencies(test_render_cli qsplan)
 target_compile_definitions(test_render_cli PRIVATE QS_QSPLAN="$<TARGET_FILE:qsplan>")
+qs_test(test_portfolio SOURCES test_portfolio.cpp LIBS qs_engine qs_fcl qs_toy_models LABEL unit)
+# `--sequence auto`, `--restart`, `--threads` end to end (determinism, replay, verify, bench).
+add_test(NAME portfolio_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_portfolio_cli.sh $<TARGET_FILE:qsplan>)
+set_tests_properties(portfolio_cli PROPERTIES LABELS cli)
 
 if(QSPLAN_WITH_OMPL)  # else configured without OMPL on purpose (-DQSPLAN_WITH_OMPL=OFF)
   qs_test(test_ompl_bridge SOURCES test_ompl_bridge.cpp

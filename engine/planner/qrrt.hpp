@@ -122,23 +122,25 @@ struct NoClearance {
 
 // Plans from model.problem.start to model.problem.goal through `sequence` (check_sequence must
 // accept it). `stop`, when given, ends the run as Interrupted within one iteration of being set.
-// With a clearance query, Settings::motion chooses how edges are validated: Certified proves
-// every edge of every tree (and so of the returned path and its shortcuts) free with
-// Settings::clearance (engine/planner/certify.hpp) after its states at the resolution have passed
-// `checker`; Resolution checks states only, as OMPL does. Without one, edges are checked at the
-// resolution whatever Settings::motion says (the tests' custom checkers, OMPL side-by-sides).
+// With a clearance query, Settings::motion chooses how edges are validated (the header's "Path
+// safety"): Certified returns only certified paths (engine/planner/certify.hpp), proven free with
+// Settings::clearance along every edge; Resolution checks states only, as OMPL does. Without one,
+// edges are checked at the resolution whatever Settings::motion says (the tests' custom checkers).
+// `solved`, when given, is set as soon as the full level has its path, before shortcutting, so
+// that a portfolio can stop the other runs at once (engine/planner/portfolio.hpp).
 template <CollisionChecker Checker, CollisionChecker FineChecker, ClearanceBounds Clearance>
 [[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
                                    Checker& checker, FineChecker& fine, Clearance& clearance,
-                                   const std::atomic<bool>* stop = nullptr);
+                                   const std::atomic<bool>* stop = nullptr, std::atomic<bool>* solved = nullptr);
 
 template <CollisionChecker Checker, CollisionChecker FineChecker>
 [[nodiscard]] PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings,
-                                   Checker& checker, FineChecker& fine, const std::atomic<bool>* stop = nullptr) {
+                                   Checker& checker, FineChecker& fine, const std::atomic<bool>* stop = nullptr,
+                                   std::atomic<bool>* solved = nullptr) {
     Settings s = settings;
     s.motion = Motion::Resolution;
     NoClearance none;
-    return plan_qrrt(model, sequence, s, checker, fine, none, stop);
+    return plan_qrrt(model, sequence, s, checker, fine, none, stop, solved);
 }
 
 template <CollisionChecker Checker>
@@ -222,9 +224,9 @@ public:
     using Level_ = LevelState<Checker, Clearance>;
 
     Qrrt(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
-         FineChecker& fine, Clearance& clearance, const std::atomic<bool>* stop)
+         FineChecker& fine, Clearance& clearance, const std::atomic<bool>* stop, std::atomic<bool>* solved = nullptr)
         : model_(model), settings_(settings), checker_(checker), fine_(fine), clearance_(clearance), stop_(stop),
-          rng_(settings.seed), certified_(settings.motion == Motion::Certified),
+          solved_(solved), rng_(settings.seed), certified_(settings.motion == Motion::Certified),
           eager_(certified_ && settings.clearance > 0) {
         // Room for a few thousand nodes per level up front; beyond that the vectors grow amortised.
         const std::size_t reserve = settings.iteration_limit > 0 ? std::min<std::uint64_t>(settings.iteration_limit + 1, 4096) : 4096;
@@ -272,6 +274,7 @@ public:
         r.iterations = iterations_;
         r.stride = static_cast<std::uint16_t>(levels_[full]->setup.metric.stride());
         if (r.solved) {
+            if (solved_) solved_->store(true);
             const Metric& m = levels_[full]->setup.metric;
             r.path = raw_path_;
             r.path_length_raw = path_length(m, r.path);
@@ -482,6 +485,7 @@ private:
     FineChecker& fine_;
     Clearance& clearance_;
     const std::atomic<bool>* stop_;
+    std::atomic<bool>* solved_;
     Rng rng_;
     bool certified_;
     bool eager_;  // every tree edge certified as it is added (a clearance), else the path's lazily
@@ -497,8 +501,8 @@ private:
 
 template <CollisionChecker Checker, CollisionChecker FineChecker, ClearanceBounds Clearance>
 PlanResult plan_qrrt(const Model& model, const Sequence& sequence, const Settings& settings, Checker& checker,
-                     FineChecker& fine, Clearance& clearance, const std::atomic<bool>* stop) {
-    detail::Qrrt<Checker, FineChecker, Clearance> q(model, sequence, settings, checker, fine, clearance, stop);
+                     FineChecker& fine, Clearance& clearance, const std::atomic<bool>* stop, std::atomic<bool>* solved) {
+    detail::Qrrt<Checker, FineChecker, Clearance> q(model, sequence, settings, checker, fine, clearance, stop, solved);
     return q.run();
 }
 

@@ -21,6 +21,7 @@
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/planner/certify.hpp"
 #include "engine/planner/motion.hpp"
+#include "engine/planner/portfolio.hpp"
 #include "engine/planner/qrrt.hpp"
 #include "tools/common/path_json.hpp"
 
@@ -34,6 +35,11 @@ struct Executor::Worker {
     std::unique_ptr<FclChecker> fcl;
     std::unique_ptr<CertifiedChecker> fine;  // over *fcl
     std::unique_ptr<NativeClearance> clearance;
+    // A portfolio run's threads beyond the first (--threads): checkers of their own.
+    std::vector<std::unique_ptr<NativeChecker>> more_native;
+    std::vector<std::unique_ptr<FclChecker>> more_fcl;
+    std::vector<std::unique_ptr<CertifiedChecker>> more_fine;  // over more_fcl (a certified checker copies the model)
+    std::vector<std::unique_ptr<NativeClearance>> more_clearance;
 };
 
 // Succeeds when the path in the result file `file` joins start and goal collision-free at the fine
@@ -76,7 +82,7 @@ bool certified_path(const Model& model, const std::string& file) {
 }
 
 std::string ompl_levels(const BenchSequence& seq, const std::string& planner) {
-    if (planner != "qrrt" && !seq.trivial()) return "";
+    if (seq.portfolio() || (planner != "qrrt" && !seq.trivial())) return "";
     std::string names;
     for (const std::string& n : seq.level_names) names += (names.empty() ? "" : ",") + n;
     return names;
@@ -123,13 +129,47 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
         // (Not with --checker fcl, which re-checks with FCL itself.)
         w.fine = options_.fcl_planning ? nullptr : std::make_unique<CertifiedChecker>(p.model, *w.fcl);
         w.clearance = std::make_unique<NativeClearance>(p.model);
+        w.more_fine.clear();
+        w.more_native.clear();
+        w.more_fcl.clear();
+        w.more_clearance.clear();
+        for (unsigned t = 1; t < options_.threads; ++t) {
+            w.more_native.push_back(std::make_unique<NativeChecker>(p.model));
+            w.more_fcl.push_back(std::make_unique<FclChecker>(p.model));
+            w.more_fine.push_back(options_.fcl_planning ? nullptr : std::make_unique<CertifiedChecker>(p.model, *w.more_fcl.back()));
+            w.more_clearance.push_back(std::make_unique<NativeClearance>(p.model));
+        }
         w.point = static_cast<int>(spec.assignment);
     }
     Settings settings = p.settings;
     settings.seed = spec.seed;
-    const Sequence seq = p.sequences[spec.sequence].as_sequence();
-    const PlanResult res = options_.fcl_planning ? plan_qrrt(p.model, seq, settings, *w.fcl, *w.fcl, *w.clearance, &stop_)
-                                                 : plan_qrrt(p.model, seq, settings, *w.native, *w.fine, *w.clearance, &stop_);
+    const BenchSequence& bs = p.sequences[spec.sequence];
+    const PlanJob job = [&](unsigned t, const Sequence& seq, const Settings& s, const std::atomic<bool>* stop, std::atomic<bool>* solved) {
+        NativeChecker& native = t == 0 ? *w.native : *w.more_native[t - 1];
+        FclChecker& fcl = t == 0 ? *w.fcl : *w.more_fcl[t - 1];
+        NativeClearance& clearance = t == 0 ? *w.clearance : *w.more_clearance[t - 1];
+        if (options_.fcl_planning) return plan_qrrt(p.model, seq, s, fcl, fcl, clearance, stop, solved);
+        return plan_qrrt(p.model, seq, s, native, t == 0 ? *w.fine : *w.more_fine[t - 1], clearance, stop, solved);
+    };
+    // `auto`, restarts or threads go through the portfolio; a plain run stays one QRRT run.
+    const bool restarts = settings.restart == RestartKind::Luby;
+    std::string solved_by;
+    std::uint64_t restart = 0;
+    PlanResult res;
+    if (bs.portfolio() || restarts || options_.threads > 1) {
+        if (bs.portfolio() && settings.restart == RestartKind::Unset) {
+            settings.restart = RestartKind::Luby;
+            settings.restart_unit = kAutoRestartUnit;
+        }
+        const std::vector<Sequence> one = {bs.as_sequence()};
+        const std::vector<Sequence>& cands = bs.portfolio() ? bs.candidates : one;
+        PortfolioResult pr = plan_portfolio(cands, settings, options_.threads, job, &stop_);
+        solved_by = cands[pr.candidate].name;
+        restart = pr.restart;
+        res = std::move(pr.plan);
+    } else {
+        res = job(0, bs.as_sequence(), settings, &stop_, nullptr);
+    }
     if (res.stop == StopReason::Interrupted) return std::nullopt;
     RunRecord r = start_record(p, spec, options_.ompl_planner);
     r.solved = res.solved;
@@ -144,6 +184,10 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
     for (const LevelReport& l : res.levels) r.nodes.push_back(l.nodes);
     r.path_length = res.solved ? res.path_length : 0.0;
     r.waypoints = res.solved ? res.waypoints() : 0;
+    if (res.solved && !solved_by.empty()) {
+        r.solved_by = solved_by;
+        r.restart = restart;
+    }
     return r;
 }
 

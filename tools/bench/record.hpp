@@ -56,6 +56,8 @@ struct RunRecord {
     // An OMPL path that passes that check: whether it also passes the certificate (`qsplan
     // verify`: proven free along every edge), 1 or 0; -1 when not asked (qsplan runs, unsolved).
     int certified = -1;
+    std::string solved_by;          // portfolio runs that solved: the candidate that did
+    std::uint64_t restart = 0;      // and its restart index
 
     [[nodiscard]] std::string key() const;
 };

@@ -50,7 +50,7 @@ constexpr const char* kUsage =
     "  --time S              time limit per run in seconds (default: the file's)\n"
     "  --iterations N        iteration limit per run (default: the file's; 0 none)\n"
     "  --sequences SPEC      all (default: all 2^J subsets of the projections), file (the file's own),\n"
-    "                        or NAME,NAME,... of the file's sequences\n"
+    "                        or NAME,NAME,... of the file's sequences; `auto` is the portfolio\n"
     "  --sweep NAME=V1,V2,...|NAME=START:STOP:STEP   sweep a `let` constant (repeatable: product)\n"
     "  --set NAME=VALUE      override a `let` constant for every run\n"
     "  --checker native|fcl  the planning checker (default native; FCL always re-checks paths)\n"
@@ -58,6 +58,10 @@ constexpr const char* kUsage =
     "  --extend whole|partial     what Connect keeps of a blocked step (default: the file's; OMPL: whole)\n"
     "  --motion certified|resolution   how edges are validated (default: the file's; --vs-ompl: resolution)\n"
     "  --no-simplify         do not shortcut paths\n"
+    "  --restart none|luby:UNIT   restart every run on the Luby schedule (UNIT iterations)\n"
+    "  --threads N           threads of one portfolio run (`auto`, restarts; default 1)\n"
+    "  --range-scope level|full   Connect's default range: 0.2 x each level's extent, or the full space's\n"
+    "  --resolution-scope level|full   the checking step: resolution x each level's extent, or the full's\n"
     "  --jobs N              parallel runs (default: all cores)\n"
     "  --shard I/N           run only the runs whose index % N == I-1 (1-based I)\n"
     "  --out DIR             output directory (default out/bench-<file stem>)\n"
@@ -81,6 +85,9 @@ struct Options {
     std::optional<FiberBase> fiber_base;
     std::optional<Extend> extend;
     std::optional<Motion> motion;
+    std::optional<RestartSpec> restart;
+    std::optional<Scope> range_scope, resolution_scope;
+    unsigned threads = 1;
     bool no_simplify = false;
     unsigned jobs = 0;
     Shard shard;
@@ -162,6 +169,17 @@ Expected<Options, std::string> parse(Args args) {
         } else if (a == "--motion") {
             o.motion = parse_motion(t);
             if (!o.motion) return bad("certified or resolution");
+        } else if (a == "--restart") {
+            o.restart = parse_restart(t);
+            if (!o.restart) return bad("none or luby:UNIT (UNIT a positive number of iterations)");
+        } else if (a == "--threads") {
+            unsigned n = 0;
+            if (!parse_whole(t, n) || n < 1 || n > 256) return bad("a whole number from 1 to 256");
+            o.threads = n;
+        } else if (a == "--range-scope" || a == "--resolution-scope") {
+            const auto sc = parse_scope(t);
+            if (!sc) return bad("level or full");
+            (a == "--range-scope" ? o.range_scope : o.resolution_scope) = sc;
         } else if (a == "--jobs") {
             const auto n = parse_number<unsigned>(t);
             if (!n || *n < 1) return bad("a whole number >= 1");
@@ -233,6 +251,10 @@ json identity(const Options& o, std::uint64_t runs_total, std::uint64_t base_see
     if (o.fiber_base) id["fiber_base"] = to_string(*o.fiber_base);
     if (o.extend) id["extend"] = to_string(*o.extend);
     if (o.motion) id["motion"] = to_string(*o.motion);
+    if (o.restart) id["restart"] = o.restart->kind == RestartKind::Luby ? "luby:" + std::to_string(o.restart->unit) : "none";
+    if (o.threads > 1) id["threads"] = o.threads;
+    if (o.range_scope) id["range_scope"] = to_string(*o.range_scope);
+    if (o.resolution_scope) id["resolution_scope"] = to_string(*o.resolution_scope);
     return id;
 }
 
@@ -397,6 +419,12 @@ Expected<std::vector<BenchPoint>, Failure> compile_points(const Options& o) {
         if (o.fiber_base) p.settings.fiber_base = *o.fiber_base;
         if (o.extend) p.settings.extend = *o.extend;
         if (o.motion) p.settings.motion = *o.motion;
+        if (o.restart) {
+            p.settings.restart = o.restart->kind;
+            p.settings.restart_unit = o.restart->unit;
+        }
+        if (o.range_scope) p.settings.range_scope = *o.range_scope;
+        if (o.resolution_scope) p.settings.resolution_scope = *o.resolution_scope;
         if (o.vs_ompl && p.settings.motion == Motion::Certified) {
             if (o.motion)
                 return said("--vs-ompl compares like with like, and OMPL checks states at its resolution: drop "
@@ -410,6 +438,12 @@ Expected<std::vector<BenchPoint>, Failure> compile_points(const Options& o) {
             // OMPL's RRT and QRRT keep nothing of a blocked step: the two sides would plan differently.
             return said("--vs-ompl compares like with like, and OMPL keeps only whole steps; " + o.file +
                         " asks for `extend partial`: add --extend whole");
+        }
+        if (o.vs_ompl && (p.settings.range_scope == Scope::Full || p.settings.resolution_scope == Scope::Full ||
+                          (p.settings.range == 0 && p.settings.range_fraction != 0.2))) {
+            // OMPL 1.5.2's QRRT gives every level 0.2 and 0.01 of its own extent (design/facts.md).
+            return said("--vs-ompl compares like with like, and OMPL's QRRT takes range and resolution per level; " +
+                        o.file + " asks otherwise: drop `of full` (or --range-scope/--resolution-scope full)");
         }
         {
             NativeChecker checker(*model);
@@ -585,6 +619,7 @@ int bench(Args args) {
     eo.file = o.file;
     eo.sets = o.sets;
     eo.ompl_planner = o.ompl_planner;
+    eo.threads = o.threads;
     eo.ompl_bin = o.ompl_bin.empty() ? default_ompl_bin() : o.ompl_bin;
     const auto plan = plan_runs(o, points, runs, base_seed, eo);
     if (!plan) return failed(plan.error());

@@ -1,7 +1,11 @@
 // qsplan FILE.qs [--out PATH.json] [--trees TREES.json [--trees-max N]] [--seed N] [--time S]
-//                [--iterations N] [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]
+//                [--iterations N] [--sequence NAME|auto] [--checker native|fcl] [--fiber-base vertex|edge]
 //                [--extend whole|partial] [--motion certified|resolution] [--clearance D]
 //                [--no-simplify] [--set NAME=VALUE]...
+//                [--restart none|luby:UNIT] [--threads N] [--range-scope level|full]
+//                [--resolution-scope level|full]
+// With restarts, `--sequence auto` or more than one thread the run goes through the portfolio
+// (engine/planner/portfolio.hpp); otherwise it is one plain QRRT run, as before either existed.
 // Compiles the file, checks start and goal, plans with QRRT, prints a summary and writes the
 // result as JSON (whole or not at all), and with --trees each level's tree (tools/common/trees_json.hpp),
 // solved or not: an unsolved run's trees show where it got stuck. Exit 0 solved, 1 not solved within the limits, 2 bad
@@ -9,6 +13,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,7 +30,9 @@
 #include "engine/collision/certified_checker.hpp"
 #include "engine/collision/fcl_checker.hpp"
 #include "engine/core/setting_names.hpp"
+#include "engine/planner/portfolio.hpp"
 #include "engine/planner/qrrt.hpp"
+#include "engine/planner/sequences.hpp"
 #include "engine/core/space.hpp"
 #include "tools/qsplan/commands.hpp"
 #include "tools/qsplan/endpoints.hpp"
@@ -38,9 +45,11 @@ namespace {
 constexpr const char* kUsage =
     "usage: qsplan FILE.qs [--out PATH.json] [--trees TREES.json [--trees-max N]] [--seed N]\n"
     "                      [--time SECONDS] [--iterations N]\n"
-    "                      [--sequence NAME] [--checker native|fcl] [--fiber-base vertex|edge]\n"
+    "                      [--sequence NAME|auto] [--checker native|fcl] [--fiber-base vertex|edge]\n"
     "                      [--extend whole|partial] [--motion certified|resolution] [--clearance D]\n"
-    "                      [--no-simplify] [--set NAME=VALUE]...\n";
+    "                      [--no-simplify] [--set NAME=VALUE]...\n"
+    "                      [--restart none|luby:UNIT] [--threads N] [--range-scope level|full]\n"
+    "                      [--resolution-scope level|full]\n";
 
 int usage_error(const std::string& message) { return cmdline::usage_error("qsplan", message, kUsage); }
 
@@ -56,6 +65,9 @@ struct PlanArgs {
     std::optional<Extend> extend;
     std::optional<Motion> motion;
     std::optional<double> clearance;
+    std::optional<RestartSpec> restart;
+    std::optional<Scope> range_scope, resolution_scope;
+    unsigned threads = 1;
     bool no_simplify = false;
     std::vector<Override> overrides;
 };
@@ -67,7 +79,8 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
         const std::string_view arg = in.next();
         if (arg == "--out" || arg == "--seed" || arg == "--time" || arg == "--iterations" || arg == "--sequence" ||
             arg == "--checker" || arg == "--fiber-base" || arg == "--extend" || arg == "--motion" ||
-            arg == "--clearance" || arg == "--set" || arg == "--trees" || arg == "--trees-max") {
+            arg == "--clearance" || arg == "--set" || arg == "--trees" || arg == "--trees-max" || arg == "--restart" ||
+            arg == "--threads" || arg == "--range-scope" || arg == "--resolution-scope") {
             const auto v = in.value();
             if (!v) return fail(std::string(arg) + " needs a value");
             if (arg == "--out") {
@@ -107,6 +120,19 @@ Expected<void, std::string> parse_args(Args args, PlanArgs& a) {
                 a.clearance = parse_number<double>(*v);
                 if (!a.clearance || !std::isfinite(*a.clearance) || *a.clearance < 0)
                     return fail("--clearance takes a distance of 0 or more (model units), not '" + std::string(*v) + "'");
+            } else if (arg == "--restart") {
+                a.restart = parse_restart(*v);
+                if (!a.restart)
+                    return fail("--restart is none or luby:UNIT with UNIT a positive number of iterations (e.g. luby:1000), not '" +
+                                std::string(*v) + "'");
+            } else if (arg == "--threads") {
+                const auto n = parse_number<unsigned>(*v);
+                if (!n || *n < 1 || *n > 256) return fail("--threads takes a whole number from 1 to 256, not '" + std::string(*v) + "'");
+                a.threads = *n;
+            } else if (arg == "--range-scope" || arg == "--resolution-scope") {
+                const auto sc = parse_scope(*v);
+                if (!sc) return fail(std::string(arg) + " is level or full, not '" + std::string(*v) + "'");
+                (arg == "--range-scope" ? a.range_scope : a.resolution_scope) = sc;
             } else {
                 auto o = parse_override(*v);
                 if (!o) return fail("--set " + std::string(*v) + ": " + o.error());
@@ -161,7 +187,16 @@ nlohmann::json certificate_json(const Model& m, const PlanResult& r) {
             {"certified_edges", r.certified_edges}, {"clearance_queries", r.certify_states}};
 }
 
-std::string result_json(const Model& m, const Sequence& seq, const Settings& st, const PlanArgs& a, const PlanResult& r) {
+// What a portfolio run adds to the result: its candidates, schedule and which job solved.
+struct PortfolioInfo {
+    bool used = false;
+    std::vector<Sequence> candidates;
+    unsigned threads = 1;
+    PortfolioResult result;
+};
+
+std::string result_json(const Model& m, const Sequence& seq, const Settings& st, const PlanArgs& a, const PlanResult& r,
+                        const PortfolioInfo& pf) {
     using nlohmann::json;
     json levels = json::array();
     for (const auto& l : r.levels) levels.push_back({{"name", l.name}, {"dimension", l.dimension}, {"nodes", l.nodes}});
@@ -199,6 +234,23 @@ std::string result_json(const Model& m, const Sequence& seq, const Settings& st,
     };
     std::string out = "{\n";
     for (const auto& [k, v] : fields) out += "  \"" + std::string(k) + "\": " + v.dump() + ",\n";
+    if (pf.used) {
+        // Only for portfolio runs, so that other results read as before. `sequence` above is the
+        // candidate that solved (the last one tried when none did); restart and run_seed replay it.
+        json cands = json::array();
+        for (const Sequence& c : pf.candidates) cands.push_back(c.name);
+        const std::pair<const char*, json> more[] = {
+            {"restart", pf.result.restart},
+            {"run_seed", pf.result.run_seed},
+            {"restart_policy", st.restart == RestartKind::Luby ? restart_text(st.restart, st.restart_unit) : std::string("none")},
+            {"candidates", cands},
+            {"threads", pf.threads},
+            {"jobs", pf.result.jobs},
+            // Threads: from the winner's stop flag to the last other job's end.
+            {"stop_latency_s", pf.result.stop_latency_s},
+        };
+        for (const auto& [k, v] : more) out += "  \"" + std::string(k) + "\": " + v.dump() + ",\n";
+    }
     out += "  \"path\": [";
     for (std::size_t w = 0; w < r.waypoints(); ++w) {
         json q = json::array();
@@ -273,27 +325,51 @@ int plan(Args args) {
         return 2;
     }
 
+    if (a.restart) {
+        st.restart = a.restart->kind;
+        st.restart_unit = a.restart->unit;
+    }
+    if (a.range_scope) st.range_scope = *a.range_scope;
+    if (a.resolution_scope) st.resolution_scope = *a.resolution_scope;
+
     if (model.problem.sequences.empty()) {
         std::fprintf(stderr, "qsplan: %s has no sequence to plan with\n", a.file.c_str());
         return 2;
     }
+    PortfolioInfo pf;
+    pf.threads = a.threads;
+    const bool use_auto = a.sequence == "auto" || (a.sequence.empty() && model.problem.auto_sequence);
     const Sequence* seq = &model.problem.sequences.front();
-    if (!a.sequence.empty()) {
+    if (use_auto) {
+        pf.candidates = auto_candidates(model);
+        if (st.restart == RestartKind::Unset) {
+            st.restart = RestartKind::Luby;
+            st.restart_unit = kAutoRestartUnit;
+        }
+        if (st.restart == RestartKind::None && a.threads <= 1) {
+            std::fprintf(stderr, "qsplan: --sequence auto on one thread interleaves its candidates by restarts, and "
+                                 "--restart none leaves it none: give --restart luby:UNIT or --threads N\n");
+            return 2;
+        }
+    } else if (!a.sequence.empty()) {
         seq = nullptr;
         for (const auto& s : model.problem.sequences)
             if (s.name == a.sequence) seq = &s;
         if (!seq) {
             std::string known;
             for (const auto& s : model.problem.sequences) known += "\n  " + s.name + " = " + sequence_text(model, s);
-            std::fprintf(stderr, "qsplan: %s has no sequence '%s'; its sequences are:%s\n", a.file.c_str(),
-                         a.sequence.c_str(), known.c_str());
+            std::fprintf(stderr, "qsplan: %s has no sequence '%s'; its sequences are:%s\n  auto = the portfolio of them\n",
+                         a.file.c_str(), a.sequence.c_str(), known.c_str());
             return 2;
         }
     }
-    if (auto ok = check_sequence(model, *seq); !ok) {
-        std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), ok.error().c_str());
-        return 2;
-    }
+    if (!use_auto) pf.candidates = {*seq};
+    for (const Sequence& c : pf.candidates)
+        if (auto ok = check_sequence(model, c); !ok) {
+            std::fprintf(stderr, "qsplan: %s: %s\n", a.file.c_str(), ok.error().c_str());
+            return 2;
+        }
+    pf.used = use_auto || st.restart == RestartKind::Luby || a.threads > 1;
 
     NativeChecker native(model);
     FclChecker fcl(model);
@@ -334,6 +410,33 @@ int plan(Args args) {
         return plan_qrrt_trees(model, *seq, st, checker, fine, clearance, &g_stop, keep_tree);
     };
     const PlanResult r = [&] {
+        if (pf.used) {
+            // One set of checkers per thread over the shared, read-only model; thread 0 takes the ones above.
+            // Made once, not per job: a certified checker copies and grows the model.
+            struct Checkers {
+                std::unique_ptr<NativeChecker> native;
+                std::unique_ptr<FclChecker> fcl;
+                std::unique_ptr<CertifiedChecker> fine;
+                std::unique_ptr<NativeClearance> clearance;
+            };
+            std::vector<Checkers> sets(a.threads);
+            for (unsigned w = 0; w < a.threads; ++w) {
+                if (w > 0)
+                    sets[w] = {std::make_unique<NativeChecker>(model), std::make_unique<FclChecker>(model), nullptr,
+                               std::make_unique<NativeClearance>(model)};
+                if (a.checker != "fcl") sets[w].fine = std::make_unique<CertifiedChecker>(model, w == 0 ? fcl : *sets[w].fcl);
+            }
+            const PlanJob job = [&](unsigned w, const Sequence& sq, const Settings& js, const std::atomic<bool>* stop, std::atomic<bool>* solved) {
+                NativeChecker& nat = w == 0 ? native : *sets[w].native;
+                FclChecker& f = w == 0 ? fcl : *sets[w].fcl;
+                NativeClearance& c = w == 0 ? clearance : *sets[w].clearance;
+                if (a.checker == "fcl") return plan_qrrt(model, sq, js, f, f, c, stop, solved);
+                return plan_qrrt(model, sq, js, nat, *sets[w].fine, c, stop, solved);
+            };
+            pf.result = plan_portfolio(pf.candidates, st, a.threads, job, &g_stop);
+            seq = &pf.candidates[pf.result.candidate];
+            return pf.result.plan;
+        }
         if (a.checker == "fcl") return run(fcl, fcl);
         CertifiedChecker fine(model, fcl);
         return run(native, fine);
@@ -344,8 +447,14 @@ int plan(Args args) {
         return 130;
     }
     print_summary(model, *seq, st, r);
+    if (pf.used)
+        std::printf("  portfolio: %zu candidate%s, restart %s, %u thread%s; restart %llu (seed %llu) solved after %llu jobs\n",
+                    pf.candidates.size(), pf.candidates.size() == 1 ? "" : "s",
+                    st.restart == RestartKind::Luby ? restart_text(st.restart, st.restart_unit).c_str() : "none", a.threads,
+                    a.threads == 1 ? "" : "s", static_cast<unsigned long long>(pf.result.restart),
+                    static_cast<unsigned long long>(pf.result.run_seed), static_cast<unsigned long long>(pf.result.jobs));
     if (!a.out.empty() && !g_stop.load()) {
-        auto written = write_file_atomically(a.out, result_json(model, *seq, st, a, r));
+        auto written = write_file_atomically(a.out, result_json(model, *seq, st, a, r, pf));
         if (!written) {
             std::fprintf(stderr, "qsplan: %s\n", written.error().c_str());
             return 2;
