@@ -123,6 +123,9 @@ TEST_CASE("OMPL runs are compared with qsplan's on the same sequence") {
     for (std::uint32_t r = 0; r < 4; ++r) {
         RunRecord o = run(i++, "alpha=0.3", "QRRT_(2,4)", {"R2", "full"}, r, r < 2, 2.0, 0);
         o.tool = "ompl";
+        // Run 0's path passes the certificate, run 1's not; run 2's was refused by the fine check.
+        if (r < 2) o.certified = r == 0 ? 1 : 0;
+        if (r == 2) o.stop = "invalid_path";
         rs.push_back(o);
     }
     const Summary s = summarize(rs, 0);
@@ -132,6 +135,7 @@ TEST_CASE("OMPL runs are compared with qsplan's on the same sequence") {
     CHECK(v.ompl_median == doctest::Approx(6.0));  // 2, 2, 10, 10
     CHECK(v.median_ratio == doctest::Approx(12.0));
     CHECK(v.ompl_success == 0.5);
+    CHECK(v.ompl_uncertified == doctest::Approx(2.0 / 3.0));  // of the 3 paths OMPL returned
     // OMPL's runs do not enter the paper's statistics.
     CHECK(s.groups[0].paper.max == doctest::Approx(4.0));
 }

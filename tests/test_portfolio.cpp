@@ -15,7 +15,7 @@
 #include "engine/planner/qrrt.hpp"
 #include "engine/planner/restart.hpp"
 #include "engine/planner/sequences.hpp"
-#include "tests/support/toy_models.hpp"
+#include "tools/scenes/toy_models.hpp"
 
 namespace {
 

@@ -98,6 +98,7 @@ struct PlanResult {
     // clearance it proves (at least the required one), where (edge and t) and between which
     // bodies the proof is tightest (engine/planner/certify.hpp, tight mode).
     Motion motion = Motion::Resolution;
+    double certificate_time_s = 0;       // within time_s: measuring that certificate (a report)
     double required_clearance = 0;
     double proven_clearance = 0;
     std::size_t proven_edge = 0;
@@ -290,7 +291,11 @@ public:
                 }
             }
             r.path_length = path_length(m, r.path);
-            if (certified_) report_certificate(r);
+            if (certified_) {
+                const auto c0 = clock::now();
+                report_certificate(r);
+                r.certificate_time_s = std::chrono::duration<double>(clock::now() - c0).count();
+            }
         }
         report_levels(r);
         r.collision_checks = checks_so_far() - checks0;
@@ -444,11 +449,12 @@ private:
         return static_cast<const void*>(&checker_) == static_cast<const void*>(&fine_);
     }
 
-    // The returned path's certificate, measured tightly (certify.hpp) with a quarter of the
+    // The returned path's certificate, measured tightly (certify.hpp, share 0.5: within about a
+    // quarter of the slack; `qsplan verify` measures closer) with a quarter of the
     // planning floor: every edge was certified to keep D + floor / 2, so this proof cannot stop.
     void report_certificate(PlanResult& r) {
         const Level_& L = *levels_.back();
-        CertifyLimits lim = certify_limits(model_, settings_.clearance, 0.1);
+        CertifyLimits lim = certify_limits(model_, settings_.clearance, 0.5);
         lim.floor /= 4;
         lim.tight = true;
         EdgeCertifier<Clearance> cert(model_, L.setup.metric, L.setup.level, lim);

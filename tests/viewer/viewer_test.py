@@ -39,7 +39,7 @@ ROBOTS = {
     "kuka_iiwa": (1, 20000),
     "spatial_snake": (1, 40000),
     "narrow_passage": (2, 60000),
-    "planar_arm": (None, 200000),  # its default sequence is plain RRT on R^8: it stays in the well
+    "planar_arm": (1, 3000000),  # plain RRT on R^8: seed 1 needs 2,474,455 iterations (1 s)
     "planar_arm_5": (1, 60000),
     "planar_arm_6": (1, 40000),
     "planar_arm_7": (1, 60000),

@@ -174,7 +174,8 @@ std::optional<RunRecord> Executor::run_qsplan(const RunSpec& spec, Worker& w) {
     RunRecord r = start_record(p, spec, options_.ompl_planner);
     r.solved = res.solved;
     r.stop = to_string(res.stop);
-    r.time_s = std::max(0.0, res.time_s - res.simplify_time_s);
+    // The solve: neither shortcutting nor the returned path's certificate report counts.
+    r.time_s = std::max(0.0, res.time_s - res.simplify_time_s - res.certificate_time_s);
     r.simplify_time_s = res.simplify_time_s;
     r.recheck_time_s = res.recheck_time_s;
     r.iterations = res.iterations;

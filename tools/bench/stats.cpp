@@ -88,7 +88,7 @@ void compare_ompl(GroupSummary& g) {
             v.qsplan_success = q.success_rate;
             v.ompl_success = o.success_rate;
             v.median_ratio = q.time.median > 0 ? o.time.median / q.time.median : 0.0;
-            v.ompl_uncertified = o.solved ? static_cast<double>(o.uncertified) / static_cast<double>(o.solved) : 0.0;
+            v.ompl_uncertified = o.returned ? static_cast<double>(o.uncertified) / static_cast<double>(o.returned) : 0.0;
             g.vs_ompl.push_back(v);
         }
     }
@@ -158,7 +158,9 @@ Summary summarize(std::vector<RunRecord> runs, std::uint64_t runs_expected, std:
             continue;
         }
         if (r.solved) ++a.s.solved;
-        if (r.solved && r.certified == 0) ++a.s.uncertified;
+        const bool refused = r.stop == "invalid_path";
+        if (r.solved || refused) ++a.s.returned;
+        if (refused || (r.solved && r.certified == 0)) ++a.s.uncertified;
         a.time.push_back(counted_time(r));
         a.iterations.push_back(static_cast<double>(r.iterations));
         if (r.solved) a.length.push_back(r.path_length);

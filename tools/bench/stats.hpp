@@ -33,7 +33,9 @@ struct SequenceSummary {
     std::vector<std::string> levels;
     std::vector<int> dims;
     std::size_t runs = 0, solved = 0, errors = 0;  // runs includes errors
-    std::size_t uncertified = 0;                   // OMPL: solved runs whose path fails the certificate
+    // OMPL: paths it returned (solved, or refused by the fine check), and of those the ones
+    // that fail the certificate (every refused one, and any solved one whose proof fails).
+    std::size_t returned = 0, uncertified = 0;
     double success_rate = 0;                       // solved / (runs - errors)
     Stat time, iterations, path_length;  // path_length over solved runs only
 };
@@ -57,7 +59,7 @@ struct VsOmpl {
     double qsplan_median = 0, ompl_median = 0;
     double qsplan_success = 0, ompl_success = 0;
     double median_ratio = 0;  // OMPL's median / qsplan's: how many times faster qsplan is
-    double ompl_uncertified = 0;  // of OMPL's solved runs, the share whose path fails the certificate
+    double ompl_uncertified = 0;  // of the paths OMPL returned, the share that fail the certificate
 };
 
 struct GroupSummary {

@@ -173,9 +173,9 @@ Expected<Options, std::string> parse(Args args) {
             o.restart = parse_restart(t);
             if (!o.restart) return bad("none or luby:UNIT (UNIT a positive number of iterations)");
         } else if (a == "--threads") {
-            unsigned n = 0;
-            if (!parse_whole(t, n) || n < 1 || n > 256) return bad("a whole number from 1 to 256");
-            o.threads = n;
+            const auto n = parse_number<unsigned>(t);
+            if (!n || *n < 1 || *n > 256) return bad("a whole number from 1 to 256");
+            o.threads = *n;
         } else if (a == "--range-scope" || a == "--resolution-scope") {
             const auto sc = parse_scope(t);
             if (!sc) return bad("level or full");

@@ -184,7 +184,8 @@ nlohmann::json certificate_json(const Model& m, const PlanResult& r) {
         where = m.bodies.name[m.self_pairs.a[p]] + " and " + m.bodies.name[m.self_pairs.b[p]];
     }
     return {{"proven_clearance", r.proven_clearance}, {"edge", r.proven_edge}, {"t", r.proven_t}, {"between", where},
-            {"certified_edges", r.certified_edges}, {"clearance_queries", r.certify_states}};
+            {"certified_edges", r.certified_edges}, {"clearance_queries", r.certify_states},
+            {"time_s", r.certificate_time_s}};
 }
 
 // What a portfolio run adds to the result: its candidates, schedule and which job solved.
