@@ -571,3 +571,33 @@ TEST_CASE("a revolute joint spanning one whole turn compiles as written, with a 
     CHECK_FALSE(errors.empty());
     CHECK_FALSE(errors[0].warning);
 }
+
+TEST_CASE("motion and clearance: certified by default, values and their errors") {
+    const auto with = [](const std::string& settings) {
+        std::string s = kSnake;
+        s.replace(s.find("  sequence R2 SE2 snake"), 0, settings);
+        return s;
+    };
+    const qs::Model plain = must_compile(kSnake);
+    CHECK(plain.problem.settings.motion == qs::Motion::Certified);
+    CHECK(plain.problem.settings.clearance == 0);
+    const qs::Model res = must_compile(with("  motion resolution\n"));
+    CHECK(res.problem.settings.motion == qs::Motion::Resolution);
+    const qs::Model cert = must_compile(with("  motion certified\n  clearance 0.02\n"));
+    CHECK(cert.problem.settings.motion == qs::Motion::Certified);
+    CHECK(cert.problem.settings.clearance == doctest::Approx(0.02));
+
+    const auto error_of = [&](const std::string& settings) {
+        const qs::Diagnostics d = must_fail(with(settings));
+        REQUIRE_FALSE(d.empty());
+        return qs::render(d);
+    };
+    const std::string bad_mode = error_of("  motion sampled\n");
+    CHECK(bad_mode.find("expected `certified` or `resolution` after `motion`") != std::string::npos);
+    CHECK(bad_mode.find("test.qs:") != std::string::npos);
+    CHECK(error_of("  clearance -0.1\n").find("clearance") != std::string::npos);
+    const std::string both = error_of("  motion resolution\n  clearance 0.05\n");
+    CHECK(both.find("a clearance needs `motion certified`") != std::string::npos);
+    CHECK(both.find("help:") != std::string::npos);
+    CHECK(error_of("  clearance 0.1\n  clearance 0.2\n").find("given twice") != std::string::npos);
+}

@@ -395,3 +395,35 @@ TEST_CASE("the bundled spatial snake plans from and to rotated heads") {
         CHECK(v.status == 0);
     }
 }
+
+TEST_CASE("a clearance is kept along the whole path, proven, and checked by verify") {
+    const std::string qs = write("arm.qs", kArm);
+    const std::string out = (scratch() / "clear.json").string();
+    Run r = run(qs + " --clearance 0.05 --out " + out);
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("certified: every edge keeps at least 0.05") != std::string::npos);
+    const auto j = read_json(out);
+    CHECK(j["clearance"] == 0.05);
+    CHECK(j["certificate"]["proven_clearance"].get<double>() >= 0.05);
+    // verify takes the recorded clearance, and proves it independently.
+    Run v = run("verify " + qs + " " + out);
+    INFO(v.out);
+    CHECK(v.status == 0);
+    CHECK(v.out.find("required 0.05") != std::string::npos);
+    // Asking for more than the path keeps: exit 1, naming the segment and t where the proof stops.
+    Run more = run("verify " + qs + " " + out + " --clearance 0.5");
+    INFO(more.out);
+    CHECK(more.status == 1);
+    CHECK(more.out.find("path not certified: segment ") != std::string::npos);
+    CHECK(more.out.find(" at t = ") != std::string::npos);
+    // A start nearer to something than the clearance: bad input, at the start statement.
+    Run near = run(qs + " --clearance 0.1 --set bx=2.18");  // 0.05 beyond the arm's tip
+    INFO(near.out);
+    CHECK(near.status == 2);
+    CHECK(near.out.find("start is ") != std::string::npos);
+    CHECK(near.out.find("closer than") != std::string::npos);
+    // A clearance needs certified motion.
+    CHECK(run(qs + " --clearance 0.05 --motion resolution").status == 2);
+    CHECK(run(qs + " --clearance -1").status == 2);
+}
