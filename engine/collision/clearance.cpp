@@ -56,8 +56,7 @@ void NativeClearance::place(std::size_t level, const double* q) {
 double NativeClearance::lower(const np::Shape& a, const np::Shape& b, double above) {
     ++exact_;
     // Past `above` nothing needs to be exact: the caller keeps min(above, this).
-    const double r = (a.kind == ShapeKind::Box ? 0.0 : a.radius) + (b.kind == ShapeKind::Box ? 0.0 : b.radius);
-    const double reach = above + r + linear_;
+    const double reach = above + np::core_radius(a) + np::core_radius(b) + linear_;
     const np::CoreDistance d = np::core_distance(a, b, std::isfinite(reach) ? reach * reach + squared_ : INFINITY);
     return std::max(0.0, std::sqrt(std::max(0.0, d.squared - squared_)) - d.radii - linear_);
 }
@@ -67,6 +66,10 @@ double NativeClearance::quick(std::size_t k, std::size_t o) const {
     const np::Shape& b = obstacles_[o];
     if (b.kind == ShapeKind::Box) return std::sqrt(np::point_box_sq(s.pose.pos, b.pose, b.half)) - body_radius_[k] - linear_;
     return norm(s.pose.pos - b.pose.pos) - body_radius_[k] - obstacle_radius_[o] - linear_;
+}
+
+double NativeClearance::pair_ball(std::size_t i, std::size_t j) const {
+    return norm(bodies_[i].pose.pos - bodies_[j].pose.pos) - body_radius_[i] - body_radius_[j] - linear_;
 }
 
 bool NativeClearance::settled(std::size_t k, std::size_t o, double best) const {
@@ -112,7 +115,7 @@ void NativeClearance::prepare(std::size_t level, const double* a, std::span<cons
     pair_kept_.assign(pairs, 0);
     for (std::size_t p = 0; p < pairs; ++p) {
         const std::size_t i = sp.a[l.pair_begin + p] - l.body_begin, j = sp.b[l.pair_begin + p] - l.body_begin;
-        const double ball = norm(bodies_[i].pose.pos - bodies_[j].pose.pos) - body_radius_[i] - body_radius_[j] - linear_;
+        const double ball = pair_ball(i, j);
         pair_kept_[p] = ball < pair_reach[p];
     }
     prepared_ = static_cast<std::int64_t>(level);
@@ -146,7 +149,7 @@ void NativeClearance::bound(std::size_t level, const double* q, std::span<const 
             continue;
         }
         const std::size_t i = sp.a[l.pair_begin + p] - l.body_begin, j = sp.b[l.pair_begin + p] - l.body_begin;
-        const double ball = norm(bodies_[i].pose.pos - bodies_[j].pose.pos) - body_radius_[i] - body_radius_[j] - linear_;
+        const double ball = pair_ball(i, j);
         pair_out[p] = ball >= cap_pair[p] ? cap_pair[p] : std::min(cap_pair[p], lower(bodies_[i], bodies_[j], cap_pair[p]));
     }
 }
@@ -177,7 +180,7 @@ NearestPair NativeClearance::nearest(std::size_t level, const double* q) {
     const SelfPairs& sp = model_->self_pairs;
     for (std::uint32_t p = l.pair_begin; p < l.pair_end && best.distance > 0; ++p) {
         const std::size_t i = sp.a[p] - l.body_begin, j = sp.b[p] - l.body_begin;
-        const double ball = norm(bodies_[i].pose.pos - bodies_[j].pose.pos) - body_radius_[i] - body_radius_[j] - linear_;
+        const double ball = pair_ball(i, j);
         if (ball >= best.distance) continue;
         const double d = lower(bodies_[i], bodies_[j], best.distance);
         if (d < best.distance) best = {d, sp.a[p], true, sp.b[p]};

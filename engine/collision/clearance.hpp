@@ -64,6 +64,8 @@ private:
     // A cheap lower bound on body k's distance to obstacle o: the body's centre to the box less
     // the body's radius for boxes (walls are too big for balls), the two balls otherwise.
     [[nodiscard]] double quick(std::size_t k, std::size_t o) const;
+    // The balls of the level's bodies i and j (level-local): a lower bound on their distance.
+    [[nodiscard]] double pair_ball(std::size_t i, std::size_t j) const;
     // Whether quick(k, o) >= best (the pair cannot come nearer than best), more cheaply.
     [[nodiscard]] bool settled(std::size_t k, std::size_t o, double best) const;
 

@@ -6,8 +6,6 @@
 namespace qs::np {
 namespace {
 
-[[nodiscard]] double radius_of(const Shape& s) { return s.kind == ShapeKind::Box ? 0.0 : s.radius; }
-
 // The squared distance from the segment [a, b] (world) to the box.
 [[nodiscard]] double segment_box(Vec3 a, Vec3 b, const Shape& box) {
     return local_segment_box_sq<false>(to_local(box.pose, a), to_local(box.pose, b), box.half, 0);
@@ -65,7 +63,7 @@ namespace {
 
 CoreDistance core_distance(const Shape& s, const Shape& o, double limit_sq) {
     CoreDistance d;
-    d.radii = radius_of(s) + radius_of(o);
+    d.radii = core_radius(s) + core_radius(o);
     const bool sb = s.kind == ShapeKind::Box, ob = o.kind == ShapeKind::Box;
     if (sb && ob) {
         // The gap first: when it already reaches the limit, nothing below the limit is there.

@@ -26,6 +26,9 @@ struct CoreDistance {
 };
 [[nodiscard]] CoreDistance core_distance(const Shape& s, const Shape& o, double limit_sq = INFINITY);
 
+// The radius a shape's core is grown by: 0 for a box.
+[[nodiscard]] inline double core_radius(const Shape& s) { return s.kind == ShapeKind::Box ? 0.0 : s.radius; }
+
 // The distance between two shapes (0 when they overlap or touch).
 [[nodiscard]] double shape_distance(const Shape& s, const Shape& o);
 

@@ -71,6 +71,16 @@ struct CertifyLimits {
     return l;
 }
 
+// A second proof of certified edges, for reports (`qsplan verify`, the planner's certificate,
+// the tests' and the bench's re-checks): tight, with a quarter of the planning floor, so that it
+// cannot stop on an edge the planner certified (see the header's proof).
+[[nodiscard]] inline CertifyLimits report_limits(const Model& model, double clearance, double share) {
+    CertifyLimits l = certify_limits(model, clearance, share);
+    l.floor /= 4;
+    l.tight = true;
+    return l;
+}
+
 struct EdgeCertificate {
     bool certified = false;
     double t = 0;                  // how far the proof got: 1 when certified

@@ -454,10 +454,7 @@ private:
     // planning floor: every edge was certified to keep D + floor / 2, so this proof cannot stop.
     void report_certificate(PlanResult& r) {
         const Level_& L = *levels_.back();
-        CertifyLimits lim = certify_limits(model_, settings_.clearance, 0.5);
-        lim.floor /= 4;
-        lim.tight = true;
-        EdgeCertifier<Clearance> cert(model_, L.setup.metric, L.setup.level, lim);
+        EdgeCertifier<Clearance> cert(model_, L.setup.metric, L.setup.level, report_limits(model_, settings_.clearance, 0.5));
         const PathCertificate pc = certify_path(cert, clearance_, L.setup.metric.stride(), r.path);
         assert(pc.certified);
         r.proven_clearance = pc.at.proven;

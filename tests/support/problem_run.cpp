@@ -131,10 +131,7 @@ RunOutcome run_problem(const GenProblem& p, const std::string& text, const RunOp
         // quarter of the floor) must accept it too.
         NativeClearance c(model);
         const Metric m = metric_for(model.full_level());
-        CertifyLimits lim = certify_limits(model, settings.clearance, 0.1);
-        lim.floor /= 4;
-        lim.tight = true;
-        EdgeCertifier<NativeClearance> cert(model, m, full, lim);
+        EdgeCertifier<NativeClearance> cert(model, m, full, report_limits(model, settings.clearance, 0.1));
         const PathCertificate pc = certify_path(cert, c, m.stride(), r.path);
         if (!pc.certified)
             return fail(o, "certificate", "edge " + std::to_string(pc.edge) + " of the returned path is not certified at t " +

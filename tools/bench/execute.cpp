@@ -74,10 +74,8 @@ bool certified_path(const Model& model, const std::string& file) {
     if (!path) return false;
     const Metric m = metric_for(model.full_level());
     NativeClearance clearance(model);
-    CertifyLimits lim = certify_limits(model, model.problem.settings.clearance, 0.1);
-    lim.floor /= 4;
-    lim.tight = true;
-    EdgeCertifier<NativeClearance> cert(model, m, model.levels.size() - 1, lim);
+    EdgeCertifier<NativeClearance> cert(model, m, model.levels.size() - 1,
+                                        report_limits(model, model.problem.settings.clearance, 0.1));
     return certify_path(cert, clearance, m.stride(), *path).certified;
 }
 

@@ -133,9 +133,7 @@ int certify(const Model& model, const std::vector<double>& path, double clearanc
         return 1;
     }
     NativeClearance query(model);
-    CertifyLimits lim = certify_limits(model, clearance, 0.1);
-    lim.floor /= 4;
-    lim.tight = true;
+    const CertifyLimits lim = report_limits(model, clearance, 0.1);
     EdgeCertifier<NativeClearance> cert(model, m, level, lim);
     if (waypoints == 1) {  // a path of one state: its clearance is the certificate
         const NearestPair p = query.nearest(level, path.data());
